@@ -1,0 +1,62 @@
+cmake_minimum_required(VERSION 3.25)
+project(drem VERSION 0.1.0 LANGUAGES CXX
+  DESCRIPTION "Finite-time online parameter estimation by Dynamic Regressor Extension and Mixing")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+
+option(DREM_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
+option(DREM_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
+option(DREM_BUILD_CLI "Build the drem command" ${PROJECT_IS_TOP_LEVEL})
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+# The header-only core: Eigen only, no exceptions or RTTI needed, no heap after construction.
+add_library(drem INTERFACE)
+add_library(drem::drem ALIAS drem)
+target_include_directories(drem INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(drem INTERFACE Eigen3::Eigen)
+target_compile_features(drem INTERFACE cxx_std_20)
+
+# Warnings for the project's own targets (not exported to consumers).
+add_library(drem_warnings INTERFACE)
+target_compile_options(drem_warnings INTERFACE -Wall -Wextra -Wpedantic)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS drem EXPORT dremTargets)
+install(DIRECTORY include/drem DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+  PATTERN "sim" EXCLUDE)
+install(EXPORT dremTargets NAMESPACE drem:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/drem)
+configure_package_config_file(cmake/dremConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/dremConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/drem)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/dremConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/dremConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/dremConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/drem)
+
+# Simulators (host only): plants, controllers, scenario runner on Boost.Odeint.
+find_package(Boost 1.74 CONFIG)
+if(Boost_FOUND)
+  add_library(drem_sim INTERFACE)
+  add_library(drem::sim ALIAS drem_sim)
+  target_link_libraries(drem_sim INTERFACE drem::drem Boost::headers)
+endif()
+
+if(DREM_BUILD_CLI AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/CMakeLists.txt)
+  add_subdirectory(src/cli)
+endif()
+
+if(DREM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(DREM_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()
