@@ -11,6 +11,7 @@ option(DREM_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
 option(DREM_BUILD_CLI "Build the drem command" ${PROJECT_IS_TOP_LEVEL})
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+include(GNUInstallDirs)
 
 # The header-only core: Eigen only, no exceptions or RTTI needed, no heap after construction.
 add_library(drem INTERFACE)
@@ -25,7 +26,6 @@ target_compile_features(drem INTERFACE cxx_std_20)
 add_library(drem_warnings INTERFACE)
 target_compile_options(drem_warnings INTERFACE -Wall -Wextra -Wpedantic)
 
-include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 install(TARGETS drem EXPORT dremTargets)
 install(DIRECTORY include/drem DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}

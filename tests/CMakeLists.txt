@@ -13,10 +13,15 @@ function(drem_add_test name)
     PROPERTIES ENVIRONMENT "DREM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endfunction()
 
-# Every folder below tests/ owns its own CMakeLists.txt.
+# Every folder below tests/ owns its own CMakeLists.txt (consumer/ is a separate project that
+# core/ builds against an installed drem).
 file(GLOB drem_test_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir IN LISTS drem_test_dirs)
-  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
+  get_filename_component(name ${dir} NAME)
+  if(DREM_TEST_DIRS AND NOT name IN_LIST DREM_TEST_DIRS)
+    continue()  # a developer's build of some folders only: -DDREM_TEST_DIRS="core;sim"
+  endif()
+  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt AND NOT name STREQUAL "consumer")
     add_subdirectory(${dir})
   endif()
 endforeach()

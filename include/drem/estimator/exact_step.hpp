@@ -1,0 +1,91 @@
+// drem/estimator/exact_step.hpp: one exact sampled step of a scalar DREM estimator (SPEC 1.3).
+//
+// On a scalar regression Z = Delta theta the gradient th' = k(t) (Z/Delta - th) with the gain
+// k = gamma Delta^2 (or the normalised k = gamma (Delta/s)^2) held over a step of length h is
+//   th <- c th + b Z,   c = exp(-k h),   b = (1 - c) / Delta.
+// b is formed as phi_1(-x) gamma h Delta / s^2 with x = k h when x < 1, so it stays finite and
+// accurate as Delta -> 0 (SPEC 1.3), and as -expm1(-x) / Delta otherwise, which is finite however
+// large Delta is (x = inf gives c = 0, b = 1/Delta). No Euler step: gamma Delta^2 h reaches 1e20.
+//
+// Normalisation: s is the running peak of |Delta| (forgotten at rate `peak_decay`, 1/s), so
+// k = gamma (Delta/s)^2 lies in [0, gamma] whatever the scale of Delta: multiplying every Delta by
+// any constant leaves the estimator unchanged. s = 1 gives the paper's unnormalised gain.
+#pragma once
+
+#include <cmath>
+
+#include "drem/common.hpp"
+#include "drem/signal/phi_functions.hpp"
+
+namespace dremlib {
+
+template <Real S>
+struct ScalarStep {
+  S c = S(1);  ///< exp(-k h): the factor on the previous estimate (and on w)
+  S b = S(0);  ///< (1 - c) / Delta: the factor on Z
+};
+
+/// Coefficients of th <- c th + b Z for gain gamma, Delta, scale s > 0 (s = 1: unnormalised).
+template <Real S>
+ScalarStep<S> exact_step(S gamma, S delta, S scale, S h) {
+  ScalarStep<S> st;
+  if (delta == S(0) || scale == S(0)) return st;
+  const S r = delta / scale;
+  const S x = gamma * h * r * r;
+  st.c = std::exp(-x);
+  if (x < S(1)) {
+    st.b = phi1(-x) * gamma * h * (r / scale);
+  } else {
+    st.b = -std::expm1(-x) / delta;
+  }
+  return st;
+}
+
+/// How the gain is scaled: by nothing (the papers) or by the running peak of |Delta|.
+template <Real S>
+struct GainScaling {
+  bool normalized = false;
+  S peak_decay = S(0);  ///< 1/s; 0 keeps the largest |Delta| ever seen
+};
+
+/// The running scale s of GainScaling and the excitation diagnostics.
+template <Real S>
+class ExcitationMeter {
+ public:
+  ExcitationMeter() = default;
+  explicit ExcitationMeter(GainScaling<S> g) : g_(g) {}
+
+  void reset() { *this = ExcitationMeter(g_); }
+
+  /// Takes the Delta of the new sample and the step h; returns the scale to use.
+  S observe(S delta, S h) {
+    delta_ = delta;
+    integral_ += delta * delta * h;
+    if (!g_.normalized) return S(1);
+    const S mag = std::abs(delta);
+    const S kept = g_.peak_decay > S(0) ? peak_ * std::exp(-g_.peak_decay * h) : peak_;
+    peak_ = mag > kept ? mag : kept;
+    return peak_;
+  }
+
+  S delta() const { return delta_; }
+  /// int Delta^2 dt over the samples seen (sum of Delta_k^2 h_k); may overflow to inf.
+  S delta_sq_integral() const { return integral_; }
+  /// The normalisation scale s (1 when not normalised).
+  S scale() const { return g_.normalized ? peak_ : S(1); }
+  const GainScaling<S>& scaling() const { return g_; }
+
+ private:
+  GainScaling<S> g_;
+  S delta_ = S(0);
+  S integral_ = S(0);
+  S peak_ = S(0);
+};
+
+/// True when the step's inputs can enter the state: finite Delta, Z and h > 0.
+template <Real S, typename DZ>
+bool admissible(S delta, const Eigen::MatrixBase<DZ>& z, S h) {
+  return std::isfinite(delta) && std::isfinite(h) && h > S(0) && z.allFinite();
+}
+
+}  // namespace dremlib

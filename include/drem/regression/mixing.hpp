@@ -1,0 +1,203 @@
+// drem/regression/mixing.hpp: determinant, adjugate and the mixing step of DREM (SPEC 1.2).
+//
+// From a square regression M theta = N (q x q), mixing multiplies by adj(M):
+//   Delta = det(M),   Z = adj(M) N,   Z_i = Delta theta_i  (q decoupled scalar regressions).
+// Z_i is Cramer's numerator det(M with column i replaced by N) (seed 000). adj(M) is never
+// formed as Delta * M^-1, which is ill-posed exactly where Delta is near zero:
+// - q = 1..4: closed-form cofactors (no division at all);
+// - q > 4: from the singular value decomposition M = U S V^T,
+//     adj(M) = det(U) det(V) V diag(prod_{j != i} s_j) U^T,  det(M) = det(U) det(V) prod s_j,
+//   with the products formed from prefix and suffix products, so it stays finite and correct for
+//   singular M (rank q-1 gives the rank-one adjugate, lower rank gives zero).
+#pragma once
+
+#include <Eigen/LU>
+#include <Eigen/SVD>
+
+#include "drem/common.hpp"
+
+namespace dremlib {
+
+namespace detail {
+
+template <typename D>
+typename D::Scalar det2(const Eigen::MatrixBase<D>& a) {
+  return a(0, 0) * a(1, 1) - a(0, 1) * a(1, 0);
+}
+
+template <typename D>
+typename D::Scalar det3(const Eigen::MatrixBase<D>& a) {
+  return a(0, 0) * (a(1, 1) * a(2, 2) - a(1, 2) * a(2, 1)) -
+         a(0, 1) * (a(1, 0) * a(2, 2) - a(1, 2) * a(2, 0)) +
+         a(0, 2) * (a(1, 0) * a(2, 1) - a(1, 1) * a(2, 0));
+}
+
+template <typename D, typename R>
+void adj3(const Eigen::MatrixBase<D>& a, R& r) {
+  r(0, 0) = a(1, 1) * a(2, 2) - a(1, 2) * a(2, 1);
+  r(0, 1) = a(0, 2) * a(2, 1) - a(0, 1) * a(2, 2);
+  r(0, 2) = a(0, 1) * a(1, 2) - a(0, 2) * a(1, 1);
+  r(1, 0) = a(1, 2) * a(2, 0) - a(1, 0) * a(2, 2);
+  r(1, 1) = a(0, 0) * a(2, 2) - a(0, 2) * a(2, 0);
+  r(1, 2) = a(0, 2) * a(1, 0) - a(0, 0) * a(1, 2);
+  r(2, 0) = a(1, 0) * a(2, 1) - a(1, 1) * a(2, 0);
+  r(2, 1) = a(0, 1) * a(2, 0) - a(0, 0) * a(2, 1);
+  r(2, 2) = a(0, 0) * a(1, 1) - a(0, 1) * a(1, 0);
+}
+
+/// 4 x 4 by 2 x 2 minors of the top two rows (s) and the bottom two rows (c); returns det.
+template <typename D, typename R>
+typename D::Scalar adj4(const Eigen::MatrixBase<D>& a, R* r) {
+  using S = typename D::Scalar;
+  const S s0 = a(0, 0) * a(1, 1) - a(1, 0) * a(0, 1);
+  const S s1 = a(0, 0) * a(1, 2) - a(1, 0) * a(0, 2);
+  const S s2 = a(0, 0) * a(1, 3) - a(1, 0) * a(0, 3);
+  const S s3 = a(0, 1) * a(1, 2) - a(1, 1) * a(0, 2);
+  const S s4 = a(0, 1) * a(1, 3) - a(1, 1) * a(0, 3);
+  const S s5 = a(0, 2) * a(1, 3) - a(1, 2) * a(0, 3);
+  const S c5 = a(2, 2) * a(3, 3) - a(3, 2) * a(2, 3);
+  const S c4 = a(2, 1) * a(3, 3) - a(3, 1) * a(2, 3);
+  const S c3 = a(2, 1) * a(3, 2) - a(3, 1) * a(2, 2);
+  const S c2 = a(2, 0) * a(3, 3) - a(3, 0) * a(2, 3);
+  const S c1 = a(2, 0) * a(3, 2) - a(3, 0) * a(2, 2);
+  const S c0 = a(2, 0) * a(3, 1) - a(3, 0) * a(2, 1);
+  if (r != nullptr) {
+    R& o = *r;
+    o(0, 0) = a(1, 1) * c5 - a(1, 2) * c4 + a(1, 3) * c3;
+    o(0, 1) = -a(0, 1) * c5 + a(0, 2) * c4 - a(0, 3) * c3;
+    o(0, 2) = a(3, 1) * s5 - a(3, 2) * s4 + a(3, 3) * s3;
+    o(0, 3) = -a(2, 1) * s5 + a(2, 2) * s4 - a(2, 3) * s3;
+    o(1, 0) = -a(1, 0) * c5 + a(1, 2) * c2 - a(1, 3) * c1;
+    o(1, 1) = a(0, 0) * c5 - a(0, 2) * c2 + a(0, 3) * c1;
+    o(1, 2) = -a(3, 0) * s5 + a(3, 2) * s2 - a(3, 3) * s1;
+    o(1, 3) = a(2, 0) * s5 - a(2, 2) * s2 + a(2, 3) * s1;
+    o(2, 0) = a(1, 0) * c4 - a(1, 1) * c2 + a(1, 3) * c0;
+    o(2, 1) = -a(0, 0) * c4 + a(0, 1) * c2 - a(0, 3) * c0;
+    o(2, 2) = a(3, 0) * s4 - a(3, 1) * s2 + a(3, 3) * s0;
+    o(2, 3) = -a(2, 0) * s4 + a(2, 1) * s2 - a(2, 3) * s0;
+    o(3, 0) = -a(1, 0) * c3 + a(1, 1) * c1 - a(1, 2) * c0;
+    o(3, 1) = a(0, 0) * c3 - a(0, 1) * c1 + a(0, 2) * c0;
+    o(3, 2) = -a(3, 0) * s3 + a(3, 1) * s1 - a(3, 2) * s0;
+    o(3, 3) = a(2, 0) * s3 - a(2, 1) * s1 + a(2, 2) * s0;
+  }
+  return s0 * c5 - s1 * c4 + s2 * c3 + s3 * c2 - s4 * c1 + s5 * c0;
+}
+
+/// Determinant and adjugate from the SVD (general q); r may be null (determinant only).
+template <typename D, typename R>
+typename D::Scalar svd_adjugate(const Eigen::MatrixBase<D>& a, R* r) {
+  using S = typename D::Scalar;
+  using Plain = typename D::PlainObject;
+  const Eigen::JacobiSVD<Plain, Eigen::NoQRPreconditioner> svd(
+      a.derived(), Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const auto& s = svd.singularValues();
+  const Eigen::Index q = a.rows();
+  const S sign_u = svd.matrixU().partialPivLu().determinant() < S(0) ? S(-1) : S(1);
+  const S sign_v = svd.matrixV().partialPivLu().determinant() < S(0) ? S(-1) : S(1);
+  const S sign = sign_u * sign_v;
+  S prod = S(1);
+  for (Eigen::Index i = 0; i < q; ++i) prod *= s(i);
+  if (r != nullptr) {
+    // others(i) = prod_{j != i} s_j from prefix and suffix products (no division).
+    typename Eigen::JacobiSVD<Plain, Eigen::NoQRPreconditioner>::SingularValuesType others = s;
+    S prefix = S(1);
+    for (Eigen::Index i = 0; i < q; ++i) {
+      others(i) = prefix;
+      prefix *= s(i);
+    }
+    S suffix = S(1);
+    for (Eigen::Index i = q - 1; i >= 0; --i) {
+      others(i) *= suffix;
+      suffix *= s(i);
+    }
+    r->noalias() = sign * (svd.matrixV() * others.asDiagonal() * svd.matrixU().transpose());
+  }
+  return sign * prod;
+}
+
+}  // namespace detail
+
+/// det(M) by closed forms for q <= 4, by the SVD beyond.
+template <typename D>
+typename D::Scalar determinant(const Eigen::MatrixBase<D>& m) {
+  using Plain = typename D::PlainObject;
+  switch (m.rows()) {
+    case 0:
+      return typename D::Scalar(1);
+    case 1:
+      return m(0, 0);
+    case 2:
+      return detail::det2(m);
+    case 3:
+      return detail::det3(m);
+    case 4:
+      return detail::adj4(m, static_cast<Plain*>(nullptr));
+    default:
+      return detail::svd_adjugate(m, static_cast<Plain*>(nullptr));
+  }
+}
+
+/// adj(M), the transpose of the cofactor matrix; adj(M) M = M adj(M) = det(M) I.
+template <typename D>
+typename D::PlainObject adjugate(const Eigen::MatrixBase<D>& m) {
+  using Plain = typename D::PlainObject;
+  using S = typename D::Scalar;
+  Plain r(m.rows(), m.cols());
+  switch (m.rows()) {
+    case 0:
+      break;
+    case 1:
+      r(0, 0) = S(1);
+      break;
+    case 2:
+      r(0, 0) = m(1, 1);
+      r(0, 1) = -m(0, 1);
+      r(1, 0) = -m(1, 0);
+      r(1, 1) = m(0, 0);
+      break;
+    case 3:
+      detail::adj3(m, r);
+      break;
+    case 4:
+      detail::adj4(m, &r);
+      break;
+    default:
+      detail::svd_adjugate(m, &r);
+      break;
+  }
+  return r;
+}
+
+/// The q scalar regressions Z_i = Delta theta_i.
+template <Real S, int Q, int MaxQ = Q>
+struct Mixed {
+  S delta = S(0);
+  Vector<S, Q, MaxQ> z;
+};
+
+/// Mixing: Delta = det(M), Z = adj(M) N.
+template <typename DM, typename DN>
+auto mix(const Eigen::MatrixBase<DM>& m, const Eigen::MatrixBase<DN>& n) {
+  using S = typename DM::Scalar;
+  constexpr int Q = DM::RowsAtCompileTime;
+  constexpr int MaxQ = DM::MaxRowsAtCompileTime;
+  Mixed<S, Q, MaxQ> out;
+  const typename DM::PlainObject adj = adjugate(m);
+  out.z.noalias() = adj * n;
+  switch (m.rows()) {
+    case 1:
+      out.delta = m(0, 0);
+      break;
+    case 2:
+    case 3:
+    case 4:
+      out.delta = adj.row(0).dot(m.col(0));  // first column's Laplace expansion
+      break;
+    default:
+      out.delta = determinant(m);
+      break;
+  }
+  return out;
+}
+
+}  // namespace dremlib

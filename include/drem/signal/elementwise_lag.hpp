@@ -1,0 +1,58 @@
+// drem/signal/elementwise_lag.hpp: the scalar filter b/(p+a) applied to every entry of a matrix.
+//
+// X' = -a X + b V entry by entry, discretised exactly for the declared hold (phi_functions.hpp):
+//   X_{k+1} = e^{-a h} X_k + now V_k + next V_{k+1}.
+// Used for the Kreisselmeier extension (a, b = 1; regression/kreisselmeier.hpp) and for the
+// post-filter 50/(p+50) of seed 002 (a = b = 50). a >= 0 (a = 0 is an exact integrator).
+#pragma once
+
+#include "drem/common.hpp"
+#include "drem/signal/phi_functions.hpp"
+
+namespace dremlib {
+
+template <Real S, int R, int C, int MaxR = R, int MaxC = C>
+class ElementwiseLag {
+ public:
+  using Value = Matrix<S, R, C, MaxR, MaxC>;
+
+  ElementwiseLag() = default;
+  ElementwiseLag(S a, S b, Hold hold, Eigen::Index rows = R, Eigen::Index cols = C)
+      : a_(a), b_(b), hold_(hold) {
+    x_.setZero(rows, cols);
+    v_.setZero(rows, cols);
+  }
+
+  /// Zero state; v0 is the input at the first sample.
+  void reset(const Value& v0) {
+    x_.setZero(v0.rows(), v0.cols());
+    v_ = v0;
+  }
+  void reset(const Value& x0, const Value& v0) {
+    x_ = x0;
+    v_ = v0;
+  }
+
+  /// Advances by h to the sample v.
+  const Value& step(const Value& v, S h) {
+    if (h != h_) {
+      h_ = h;
+      c_ = LagStep<S>::make(a_, b_, h, hold_);
+    }
+    x_ = c_.decay * x_ + c_.now * v_ + c_.next * v;
+    v_ = v;
+    return x_;
+  }
+
+  const Value& value() const { return x_; }
+  const Value& input() const { return v_; }
+
+ private:
+  S a_ = S(1), b_ = S(1);
+  Hold hold_ = Hold::first_order;
+  S h_ = S(-1);
+  LagStep<S> c_;
+  Value x_, v_;
+};
+
+}  // namespace dremlib

@@ -1,0 +1,168 @@
+// Filters: every exact step against the continuous solution for its hold.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "drem/signal/elementwise_lag.hpp"
+#include "drem/signal/lag_chain.hpp"
+#include "drem/signal/state_space_filter.hpp"
+#include "reference.hpp"
+
+namespace {
+
+using dremlib::Hold;
+using dremlib::test::LMat;
+using dremlib::test::LVec;
+
+double rel_err(double got, double want) {
+  return std::abs(got - want) / std::max(1.0, std::abs(want));
+}
+
+// x' = -a x + b v, v(s) = v0 + (v1 - v0) s / h (first order) or v0 (zero order), exact.
+// Evaluated in long double with expm1 so that the reference has no cancellation of its own.
+double lag_closed_form(double a, double b, double x0, double v0, double v1, double h, Hold hold) {
+  const long double al = a, hl = h, one_minus_e = -std::expm1(-al * hl);
+  const long double d = hold == Hold::first_order ? (static_cast<long double>(v1) - v0) / hl : 0.0L;
+  // int_0^h e^{-a(h-s)} s ds = h/a - (1 - e^{-ah})/a^2 = h^2 sum_k (-a h)^k / (k+2)!
+  long double ramp = 0.0L, term = hl * hl / 2.0L;
+  for (int k = 0; k < 60; ++k) {
+    ramp += term;
+    term *= -al * hl / (k + 3);
+  }
+  if (al * hl > 1.0L) ramp = hl / al - one_minus_e / (al * al);
+  return static_cast<double>((1.0L - one_minus_e) * x0 + b * v0 * one_minus_e / al + b * d * ramp);
+}
+
+TEST(ScalarLag, step_equals_continuous_solution_for_both_holds_and_several_h) {
+  for (Hold hold : {Hold::zero_order, Hold::first_order}) {
+    for (double a : {0.5, 50.0, 2000.0}) {
+      for (double h : {1e-5, 1e-3, 0.1, 2.0}) {
+        dremlib::ElementwiseLag<double, 1, 1> f(a, 3.0, hold);
+        Eigen::Matrix<double, 1, 1> v0, v1;
+        v0 << 0.7;
+        v1 << -1.3;
+        f.reset(v0);
+        double x = 0.0;
+        for (int k = 0; k < 5; ++k) {
+          const auto& out = f.step(k % 2 ? v0 : v1, h);
+          x = lag_closed_form(a, 3.0, x, (k % 2 ? v1 : v0)(0), (k % 2 ? v0 : v1)(0), h, hold);
+          EXPECT_LT(rel_err(out(0), x), 1e-12) << "a=" << a << " h=" << h;
+        }
+      }
+    }
+  }
+}
+
+// The generator-coupled bank of seed 000: A = -l I - G^T, two inputs with different holds.
+TEST(StateSpaceFilter, step_equals_rk4_reference_for_mixed_holds_and_variable_h) {
+  Eigen::Matrix3d g;
+  g << 0, 1, 0, 0, 0, 1, 0, -4, 0;  // a sinusoid-with-offset generator, omega = 2
+  const Eigen::Matrix3d a = -1.5 * Eigen::Matrix3d::Identity() - g.transpose();
+  Eigen::Matrix<double, 3, 2> b;
+  b << 1, 0, 0, 2, 0.5, -1;
+  const std::array<Hold, 2> holds{Hold::first_order, Hold::zero_order};
+  dremlib::StateSpaceFilter<double, 3, 2> f(a, b, holds);
+  auto input = [](double t) { return Eigen::Vector2d(std::sin(3 * t) + t, std::cos(t)); };
+  double t = 0.0;
+  f.reset(Eigen::Vector3d(0.1, -0.2, 0.3), input(0.0));
+  LVec x = f.state().cast<long double>();
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> hdist(1e-4, 0.2);
+  for (int k = 0; k < 40; ++k) {
+    const double h = k < 10 ? 0.01 : hdist(rng);
+    const Eigen::Vector2d v0 = input(t), v1 = input(t + h);
+    auto path = [&](long double s) {
+      LVec v(2);
+      v(0) = v0(0) + (v1(0) - v0(0)) * (s / h);  // first order
+      v(1) = v0(1);                              // zero order
+      return v;
+    };
+    x = dremlib::test::rk4_linear(a.cast<long double>(), b.cast<long double>(), x, path, h, 400);
+    t += h;
+    const auto& got = f.step(v1, h);
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_LT(rel_err(got(i), static_cast<double>(x(i))), 1e-12) << "step " << k << " i " << i;
+    }
+  }
+}
+
+TEST(StateSpaceFilter, a_fixed_step_computes_one_exponential_and_a_new_h_one_more) {
+  dremlib::StateSpaceFilter<double, 1, 1> f(Eigen::Matrix<double, 1, 1>(-2.0),
+                                            Eigen::Matrix<double, 1, 1>(1.0), Hold::first_order);
+  Eigen::Matrix<double, 1, 1> v(1.0);
+  for (int k = 0; k < 1000; ++k) f.step(v, 1e-3);
+  EXPECT_EQ(f.discretization().exponentials(), 1u);
+  f.step(v, 2e-3);
+  f.step(v, 2e-3);
+  EXPECT_EQ(f.discretization().exponentials(), 2u);
+}
+
+// A ramp is represented exactly by the first-order hold, so p^j/(p+l)^k [t] must match the
+// closed forms from partial fractions to rounding, whatever the step.
+TEST(LagChain, outputs_on_a_ramp_match_closed_forms_with_first_order_hold) {
+  const double l = 3.0;
+  auto e = [&](double t) { return std::exp(-l * t); };
+  auto f10 = [&](double t) { return t / l - (1 - e(t)) / (l * l); };  // 1/(p+l)
+  auto f11 = [&](double t) { return (1 - e(t)) / l; };                // p/(p+l)
+  auto f20 = [&](double t) {                                          // 1/(p+l)^2
+    return -2 / (l * l * l) + t / (l * l) + (2 / (l * l * l) + t / (l * l)) * e(t);
+  };
+  auto f21 = [&](double t) { return 1 / (l * l) - e(t) / (l * l) - t * e(t) / l; };  // p/(p+l)^2
+  auto f22 = [&](double t) { return t * e(t); };                                     // p^2/(p+l)^2
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> hdist(1e-3, 0.05);
+  dremlib::LagChain<double, 2> chain(l, Hold::first_order);
+  chain.reset(Eigen::Matrix<double, 1, 1>(0.0));
+  double t = 0.0;
+  for (int k = 0; k < 300; ++k) {
+    const double h = k % 3 ? 0.01 : hdist(rng);
+    t += h;
+    chain.step(Eigen::Matrix<double, 1, 1>(t), h);
+    EXPECT_LT(rel_err(chain.output(0, 1)(0), f10(t)), 1e-12);
+    EXPECT_LT(rel_err(chain.output(1, 1)(0), f11(t)), 1e-12);
+    EXPECT_LT(rel_err(chain.output(0, 2)(0), f20(t)), 1e-12);
+    EXPECT_LT(rel_err(chain.output(1, 2)(0), f21(t)), 1e-12);
+    EXPECT_LT(rel_err(chain.output(2, 2)(0), f22(t)), 1e-12);
+  }
+}
+
+TEST(LagChain, step_input_through_three_lags_matches_closed_form_with_zero_order_hold) {
+  const double l = 5.0;
+  dremlib::LagChain<double, 3, 2> chain(l, Hold::zero_order);
+  const Eigen::Vector2d one(1.0, -2.0);  // two channels, the second scaled
+  chain.reset(one);
+  double t = 0.0;
+  for (int k = 0; k < 200; ++k) {
+    const double h = 0.004 + 0.002 * (k % 4);
+    t += h;
+    chain.step(one, h);
+    // 1/(p+l)^3 [1] = (1 - e^{-lt} (1 + l t + (l t)^2 / 2)) / l^3
+    const double lt = l * t;
+    const double want = (1 - std::exp(-lt) * (1 + lt + lt * lt / 2)) / (l * l * l);
+    EXPECT_LT(rel_err(chain.output(0, 3)(0), want), 1e-12);
+    EXPECT_LT(rel_err(chain.output(0, 3)(1), -2 * want), 1e-12);
+  }
+}
+
+template <typename S>
+class FilterFloatAndDouble : public ::testing::Test {};
+using Scalars = ::testing::Types<float, double>;
+TYPED_TEST_SUITE(FilterFloatAndDouble, Scalars);
+
+TYPED_TEST(FilterFloatAndDouble, high_pass_of_a_ramp_is_exact_to_scalar_precision) {
+  using S = TypeParam;
+  const S l = S(20);
+  dremlib::LagChain<S, 1> chain(l, Hold::first_order);
+  chain.reset(Eigen::Matrix<S, 1, 1>(S(0)));
+  S t = S(0);
+  for (int k = 0; k < 500; ++k) {
+    t += S(1e-3);
+    chain.step(Eigen::Matrix<S, 1, 1>(t), S(1e-3));
+  }
+  const double want = (1 - std::exp(-20.0 * static_cast<double>(t))) / 20.0;
+  EXPECT_NEAR(static_cast<double>(chain.output(1, 1)(0)), want,
+              2000 * dremlib::test::eps<S>() * 0.5);
+}
+
+}  // namespace
