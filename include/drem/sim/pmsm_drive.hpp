@@ -1,0 +1,297 @@
+// Closed-loop PMSM drive: the motor (pmsm_plant.hpp), a digital FOC (foc.hpp) and an inverter
+// that holds the voltage between control instants, with measurement noise as the estimator sees it.
+//
+// SPEC section 4.4 (the paper's simulation, paper 002) and 4.5 (reference figures).
+//
+// Timing (zero-order hold, as a PWM inverter):
+//     t_k = k / f_c,  k = 0, 1, 2, ...
+//     at t_k: measure x(t_k); run the controller; u(t) = u_k for t in [t_k, t_{k+1})
+//     on [t_k, t_{k+1}]: integrate the plant with u_k and tau_L(t) by adaptive Dormand-Prince 5(4)
+//                        (Boost.Odeint runge_kutta_dopri5, restarted every interval; see
+//                        adaptive_integrator.hpp), tolerances abs/rel 1e-10 by default.
+// tau_L(t) is evaluated at the integration times; at the interval end it is taken from the left,
+// so a load step on the control grid (the paper's step at 0.1 s) costs nothing, and one elsewhere
+// is resolved by the step-size control.
+//
+// One DriveSample per control instant t_k, with the sampling convention of every estimator here:
+//     theta, i_alpha, i_beta  the plant state AT t_k (noise added, angle wrapped if asked)
+//     u_alpha, u_beta         the voltage APPLIED OVER [t_k, t_{k+1}), as the estimator sees it
+// Measurement model (SPEC 4.4; paper: a = 0.05 A, b = 0.1 V, s = 0.99):
+//     i_meas = i(t_k) + n_i,             n_i ~ U(-a, a) per component
+//     u_meas = s u_k + n_u,              n_u ~ U(-b, b) per component
+//     theta_meas = theta(t_k)            (or theta(t_k) mod 2 pi in [0, 2 pi), an encoder)
+// drawn from a seeded std::mt19937_64 (noise.hpp) in the order i_alpha, i_beta, u_alpha, u_beta,
+// four draws per instant, so runs are reproducible. The controller reads the measured currents by
+// default (CurrentFeedback::kTrue to give it the truth) and the true speed by default
+// (SpeedFeedback::kAngleDifference: the backward difference of the measured angle, 0 at k = 0).
+//
+// Units: s, rad (mechanical), rad/s, A, V, N m. Host only (std::function, exceptions), though
+// step() allocates nothing after construction (tests/sim/test_drive_no_allocation.cpp).
+//
+// Use:
+//     dremlib::sim::PmsmDrive drive(dremlib::sim::DriveConfig::paper());
+//     while (drive.t() < 1.0) { const auto s = drive.step(); /* s.t, s.theta, s.i_alpha, ... */ }
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <numbers>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "drem/sim/adaptive_integrator.hpp"
+#include "drem/sim/foc.hpp"
+#include "drem/sim/noise.hpp"
+#include "drem/sim/pmsm_plant.hpp"
+
+namespace dremlib::sim {
+
+enum class CurrentFeedback {
+  kMeasured,  ///< the controller reads the noisy measured currents (a real drive)
+  kTrue,      ///< the controller reads the true currents
+};
+
+enum class SpeedFeedback {
+  kTrue,             ///< the controller reads the true speed
+  kAngleDifference,  ///< (theta_k - theta_{k-1}) f_c from the measured angle
+};
+
+/// Uniform measurement noise and the systematic voltage error the estimator sees.
+struct MeasurementNoise {
+  double current = 0.0;        ///< amplitude a of U(-a, a) on each current [A]
+  double voltage = 0.0;        ///< amplitude b of U(-b, b) on each reported voltage [V]
+  double voltage_scale = 1.0;  ///< s in u_meas = s u + n_u
+  std::uint64_t seed = 1;      ///< seed of the std::mt19937_64
+
+  /// The paper's noise: +-0.05 A, +-0.1 V, voltage scaled by 0.99.
+  static MeasurementNoise paper() { return {0.05, 0.1, 0.99, 1}; }
+};
+
+struct DriveConfig {
+  MotorParams motor;  ///< the true motor
+  FocConfig foc;      ///< controller gains, references, limits
+  /// Motor parameters the controller believes (n_p; L, lam_m for decoupling); default: motor.
+  std::optional<MotorParams> controller_model;
+  double control_rate = 20e3;  ///< f_c [Hz]: controller, inverter update and sampling rate
+  /// tau_L(t) [N m]; the paper's: 0.1 N m from t = 0.1 s.
+  std::function<double(double)> load_torque = [](double t) { return t >= 0.1 ? 0.1 : 0.0; };
+  PmsmState initial_state;  ///< x(0); at rest, zero current by default
+  MeasurementNoise noise;   ///< none by default
+  bool wrap_angle = false;  ///< report theta mod 2 pi in [0, 2 pi) (the truth stays unwrapped)
+  CurrentFeedback current_feedback = CurrentFeedback::kMeasured;
+  SpeedFeedback speed_feedback = SpeedFeedback::kTrue;
+  IntegratorConfig integrator;  ///< dopri5 tolerances
+
+  /// The paper's simulation (SPEC 4.4): its motor, controller, load and noise, sampled at 100 kHz.
+  static DriveConfig paper() {
+    DriveConfig c;
+    c.control_rate = 100e3;
+    c.noise = MeasurementNoise::paper();
+    return c;
+  }
+
+  /// Problems with the configuration, one line each; empty when usable.
+  std::vector<std::string> validate() const {
+    std::vector<std::string> problems = motor.validate();
+    const auto append = [&problems](const std::vector<std::string>& more, const char* prefix) {
+      for (const auto& p : more) problems.push_back(prefix + p);
+    };
+    append(foc.validate(), "");
+    if (controller_model) append(controller_model->validate(), "controller_model: ");
+    append(integrator.validate(), "");
+    if (!(std::isfinite(control_rate) && control_rate > 0.0)) {
+      problems.push_back("control_rate must be finite and > 0");
+    }
+    if (!load_torque) problems.push_back("load_torque is empty");
+    if (!(std::isfinite(noise.current) && noise.current >= 0.0)) {
+      problems.push_back("noise.current must be finite and >= 0");
+    }
+    if (!(std::isfinite(noise.voltage) && noise.voltage >= 0.0)) {
+      problems.push_back("noise.voltage must be finite and >= 0");
+    }
+    if (!std::isfinite(noise.voltage_scale)) problems.push_back("noise.voltage_scale not finite");
+    const PmsmState& x = initial_state;
+    if (!(std::isfinite(x.theta) && std::isfinite(x.omega) && std::isfinite(x.i_alpha) &&
+          std::isfinite(x.i_beta))) {
+      problems.push_back("initial_state must be finite");
+    }
+    return problems;
+  }
+};
+
+/// The true signals at t_k (what no estimator sees), for checking estimates.
+struct DriveTruth {
+  double theta = 0.0;    ///< unwrapped mechanical angle [rad]
+  double omega = 0.0;    ///< [rad/s]
+  double i_alpha = 0.0;  ///< [A]
+  double i_beta = 0.0;
+  double u_alpha = 0.0;  ///< voltage applied over [t_k, t_{k+1}) [V]
+  double u_beta = 0.0;
+  double tau_L = 0.0;   ///< load torque at t_k [N m]
+  double torque = 0.0;  ///< electromagnetic torque at t_k [N m]
+  // The motor's parameters (constant here; carried so that a consumer needs nothing else).
+  double R = 0.0;
+  double L = 0.0;
+  double lambda_m = 0.0;
+  double j = 0.0;
+  double f = 0.0;
+};
+
+/// One control instant t_k: the measurements an estimator gets, the truth, the controller's view.
+struct DriveSample {
+  double t = 0.0;        ///< t_k [s]
+  double theta = 0.0;    ///< measured mechanical angle at t_k [rad]
+  double i_alpha = 0.0;  ///< measured currents at t_k [A]
+  double i_beta = 0.0;
+  double u_alpha = 0.0;  ///< measured voltage, held over [t_k, t_{k+1}) [V]
+  double u_beta = 0.0;
+  DriveTruth truth;
+  FocOutput control;  ///< references and dq quantities of the controller at t_k
+};
+
+class PmsmDrive {
+ public:
+  using State = PmsmPlant::State;
+
+  /// Throws std::invalid_argument listing cfg.validate()'s problems if there are any.
+  explicit PmsmDrive(DriveConfig cfg)
+      : cfg_(checked(std::move(cfg))),
+        plant_(cfg_.motor),
+        foc_(cfg_.foc, cfg_.controller_model.value_or(cfg_.motor), 1.0 / cfg_.control_rate),
+        integrator_(cfg_.integrator),
+        noise_(cfg_.noise.seed),
+        x_(PmsmPlant::to_state(cfg_.initial_state)) {}
+
+  /// Time of the next control instant, t_k = k / f_c [s]; the plant state is at this time.
+  double t() const { return instant(k_); }
+  /// Index k of the next control instant.
+  std::size_t k() const { return k_; }
+  /// Control period h = 1 / f_c [s].
+  double period() const { return 1.0 / cfg_.control_rate; }
+  /// The plant state at t().
+  PmsmState state() const { return PmsmPlant::from_state(x_); }
+
+  /// Measures at t_k, runs the controller, integrates the plant over [t_k, t_{k+1}] with the
+  /// held voltage, and returns the sample of t_k (afterwards t() = t_{k+1}).
+  DriveSample step() {
+    const double tk = t();
+    const double tk1 = instant(k_ + 1);
+    const MotorParams& m = cfg_.motor;
+
+    DriveSample s;
+    s.t = tk;
+    DriveTruth& tr = s.truth;
+    tr.theta = x_[PmsmPlant::kTheta];
+    tr.omega = x_[PmsmPlant::kOmega];
+    tr.i_alpha = x_[PmsmPlant::kIAlpha];
+    tr.i_beta = x_[PmsmPlant::kIBeta];
+    tr.tau_L = cfg_.load_torque(tk);
+    tr.torque = plant_.electromagnetic_torque(x_);
+    tr.R = m.R;
+    tr.L = m.L;
+    tr.lambda_m = m.lambda_m;
+    tr.j = m.j;
+    tr.f = m.f;
+
+    // Sensors.
+    s.i_alpha = tr.i_alpha + noise_(cfg_.noise.current);
+    s.i_beta = tr.i_beta + noise_(cfg_.noise.current);
+    s.theta = cfg_.wrap_angle ? wrap_two_pi(tr.theta) : tr.theta;
+
+    // Controller.
+    FocMeasurement meas;
+    meas.t = tk;
+    meas.theta = s.theta;
+    const bool true_current = cfg_.current_feedback == CurrentFeedback::kTrue;
+    meas.i_alpha = true_current ? tr.i_alpha : s.i_alpha;
+    meas.i_beta = true_current ? tr.i_beta : s.i_beta;
+    if (cfg_.speed_feedback == SpeedFeedback::kTrue) {
+      meas.omega = tr.omega;
+    } else {
+      meas.omega = k_ == 0 ? 0.0
+                           : std::remainder(s.theta - previous_theta_, 2.0 * std::numbers::pi) *
+                                 cfg_.control_rate;
+    }
+    previous_theta_ = s.theta;
+    s.control = foc_.update(meas);
+    tr.u_alpha = s.control.u_alpha;
+    tr.u_beta = s.control.u_beta;
+
+    // What the estimator is told about the voltage.
+    s.u_alpha = cfg_.noise.voltage_scale * tr.u_alpha + noise_(cfg_.noise.voltage);
+    s.u_beta = cfg_.noise.voltage_scale * tr.u_beta + noise_(cfg_.noise.voltage);
+
+    // Inverter holds u_k over [t_k, t_{k+1}); the plant evolves.
+    const double t_left = std::nextafter(tk1, tk);
+    const double ua = tr.u_alpha;
+    const double ub = tr.u_beta;
+    const auto rhs = [this, ua, ub, t_left](const State& x, State& dxdt, double t) {
+      plant_.derivative(x, {ua, ub, cfg_.load_torque(t < t_left ? t : t_left)}, dxdt);
+    };
+    integrator_.integrate(rhs, x_, tk, tk1);
+    ++k_;
+    return s;
+  }
+
+  /// Steps while t() < t_end, handing each sample to on_sample(const DriveSample&); returns the
+  /// number of steps. Afterwards t() is the first control instant >= t_end.
+  template <class OnSample>
+  std::size_t run(double t_end, OnSample&& on_sample) {
+    std::size_t n = 0;
+    while (t() < t_end) {
+      on_sample(step());
+      ++n;
+    }
+    return n;
+  }
+
+  /// Steps while t() < t_end and returns the samples.
+  std::vector<DriveSample> record(double t_end) {
+    std::vector<DriveSample> out;
+    run(t_end, [&out](const DriveSample& s) { out.push_back(s); });
+    return out;
+  }
+
+  const DriveConfig& config() const { return cfg_; }
+  const PmsmPlant& plant() const { return plant_; }
+  const FocController& controller() const { return foc_; }
+  const AdaptiveIntegrator<State>& integrator() const { return integrator_; }
+
+  /// theta mod 2 pi in [0, 2 pi).
+  static double wrap_two_pi(double theta) {
+    constexpr double kTwoPi = 2.0 * std::numbers::pi;
+    double w = std::fmod(theta, kTwoPi);
+    if (w < 0.0) w += kTwoPi;
+    if (w >= kTwoPi) w = 0.0;  // -tiny + 2 pi rounds to 2 pi
+    return w;
+  }
+
+ private:
+  static DriveConfig checked(DriveConfig cfg) {
+    const auto problems = cfg.validate();
+    if (!problems.empty()) {
+      std::string msg = "dremlib::sim::DriveConfig:";
+      for (const auto& p : problems) msg += "\n  " + p;
+      throw std::invalid_argument(msg);
+    }
+    return cfg;
+  }
+
+  double instant(std::size_t k) const { return static_cast<double>(k) / cfg_.control_rate; }
+
+  DriveConfig cfg_;
+  PmsmPlant plant_;
+  FocController foc_;
+  AdaptiveIntegrator<State> integrator_;
+  UniformNoise noise_;
+  State x_;
+  std::size_t k_ = 0;
+  double previous_theta_ = 0.0;
+};
+
+}  // namespace dremlib::sim
