@@ -32,11 +32,14 @@ ScalarStep<S> exact_step(S gamma, S delta, S scale, S h) {
   if (delta == S(0) || scale == S(0)) return st;
   const S r = delta / scale;
   const S x = gamma * h * r * r;
-  st.c = std::exp(-x);
   if (x < S(1)) {
-    st.b = phi1(-x) * gamma * h * (r / scale);
+    // One transcendental: c = 1 + expm1(-x) and phi_1(-x) = -expm1(-x) / x.
+    const S em1 = std::expm1(-x);
+    st.c = S(1) + em1;
+    st.b = (x > S(0) ? -em1 / x : S(1)) * gamma * h * (r / scale);
   } else {
-    st.b = -std::expm1(-x) / delta;
+    st.c = std::exp(-x);
+    st.b = (S(1) - st.c) / delta;
   }
   return st;
 }

@@ -108,8 +108,10 @@ class FiniteTime {
       tmp_.noalias() = e_ * prior_;
       prior_ = tmp_;
     }
+    ScalarStep<S> st;
     for (Eigen::Index i = 0; i < xi_.size(); ++i) {
-      const ScalarStep<S> st = exact_step(cfg_.gamma(i), delta, scale, h);
+      if (i == 0 || cfg_.gamma(i) != cfg_.gamma(i - 1))
+        st = exact_step(cfg_.gamma(i), delta, scale, h);
       xi_(i) = st.c * xi_(i) + st.b * z(i);
       w_(i) *= st.c;
     }

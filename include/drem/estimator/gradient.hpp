@@ -61,8 +61,10 @@ class Gradient {
   bool update(S delta, const Eigen::MatrixBase<DZ>& z, S h) {
     if (!problems_.ok() || !admissible(delta, z, h)) return false;
     const S scale = meter_.observe(delta, h);
+    ScalarStep<S> st;
     for (Eigen::Index i = 0; i < theta_.size(); ++i) {
-      const ScalarStep<S> st = exact_step(cfg_.gamma(i), delta, scale, h);
+      if (i == 0 || cfg_.gamma(i) != cfg_.gamma(i - 1))
+        st = exact_step(cfg_.gamma(i), delta, scale, h);
       theta_(i) = st.c * theta_(i) + st.b * z(i);
       w_(i) *= st.c;
     }

@@ -1,0 +1,5 @@
+find_package(benchmark REQUIRED)
+file(GLOB drem_bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(drem_bench ${drem_bench_sources})
+target_link_libraries(drem_bench PRIVATE drem::drem drem_warnings benchmark::benchmark_main)
+set_target_properties(drem_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
