@@ -1,49 +1,15 @@
 // The real-time path allocates nothing: operator new is counted over 1e5 updates of each piece.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
-#include <new>
 
+#include "count_allocations.hpp"
 #include "drem/drem.hpp"
 
 namespace {
-std::atomic<long> g_allocations{0};
+
+using dremlib::test::allocations_during;
 void* volatile sink = nullptr;
-}  // namespace
-
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
-
-namespace {
-
-template <typename F>
-long allocations_during(F&& f) {
-  const long before = g_allocations.load();
-  f();
-  return g_allocations.load() - before;
-}
 
 template <typename S>
 void run_pipeline_without_allocating() {

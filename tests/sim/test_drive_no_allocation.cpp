@@ -2,39 +2,10 @@
 // since replacing the global operator new affects every test linked with it).
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
-#include <new>
 
+#include "count_allocations.hpp"
 #include "drem/sim/pmsm_drive.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
 
 namespace dremlib::sim {
 namespace {
@@ -45,15 +16,15 @@ TEST(SimDriveNoAllocation, step_allocates_nothing_after_construction) {
   cfg.foc.current_limit = 1.0;
   PmsmDrive drive(cfg);
   double sink = 0.0;
-  const long before = g_allocations.load();
+  const long before = dremlib::test::g_allocations.load();
   drive.run(0.15, [&sink](const DriveSample& s) { sink += s.u_alpha; });
-  const long during = g_allocations.load() - before;
+  const long during = dremlib::test::g_allocations.load() - before;
   EXPECT_EQ(during, 0);
   EXPECT_EQ(drive.k(), 15000u);
   EXPECT_TRUE(std::isfinite(sink));
   // The counter works: record() stores samples in a std::vector.
   drive.record(0.16);
-  EXPECT_GT(g_allocations.load() - before, 0);
+  EXPECT_GT(dremlib::test::g_allocations.load() - before, 0);
 }
 
 }  // namespace

@@ -85,6 +85,20 @@ class ExcitationMeter {
   S peak_ = S(0);
 };
 
+/// The checks every scalar estimator's configuration shares: one finite gain > 0 per element,
+/// a finite initial estimate of the same size, a finite peak_decay >= 0.
+template <Real S, typename DG, typename DT>
+void check_gains(Problems& p, const Eigen::MatrixBase<DG>& gamma,
+                 const Eigen::MatrixBase<DT>& theta0, const GainScaling<S>& scaling) {
+  p.check(gamma.size() == 0, "gamma", "no unknowns");
+  p.check(gamma.size() != theta0.size(), "theta0", "needs one value per gain");
+  p.check(!(gamma.array() > S(0)).all() || !gamma.allFinite(), "gamma",
+          "every gain must be finite and > 0");
+  p.check(!theta0.allFinite(), "theta0", "initial estimate must be finite");
+  p.check(!(scaling.peak_decay >= S(0)) || !std::isfinite(scaling.peak_decay), "peak_decay",
+          "must be finite and >= 0");
+}
+
 /// True when the step's inputs can enter the state: finite Delta, Z and h > 0.
 template <Real S, typename DZ>
 bool admissible(S delta, const Eigen::MatrixBase<DZ>& z, S h) {

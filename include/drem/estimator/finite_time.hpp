@@ -49,14 +49,10 @@ struct FiniteTimeConfig {
     Problems p = generator.validate();
     const Eigen::Index q = generator.dim();
     p.check(gamma.size() != q, "gamma", "needs one gain per generator state");
-    p.check(theta0.size() != q, "theta0", "needs one value per generator state");
     if (!p.ok()) return p;
-    p.check(!(gamma.array() > S(0)).all() || !gamma.allFinite(), "gamma",
-            "every gain must be finite and > 0");
-    p.check(!theta0.allFinite(), "theta0", "initial estimate must be finite");
+    check_gains(p, gamma, theta0, scaling);
     p.check(!(rho > S(0) && rho <= S(1)), "rho", "must lie in (0, 1]");
-    p.check(!(scaling.peak_decay >= S(0)) || !std::isfinite(scaling.peak_decay), "peak_decay",
-            "must be finite and >= 0");
+    if (!p.ok()) return p;
     bool shared = true;
     for (int k = 0; k < generator.blocks(); ++k) {
       const auto& b = generator.block(k);

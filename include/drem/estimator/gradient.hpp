@@ -29,13 +29,7 @@ struct GradientConfig {
 
   Problems validate() const {
     Problems p;
-    p.check(gamma.size() == 0, "gamma", "no unknowns");
-    p.check(gamma.size() != theta0.size(), "theta0", "size differs from the number of gains");
-    p.check(!(gamma.array() > S(0)).all() || !gamma.allFinite(), "gamma",
-            "every gain must be finite and > 0");
-    p.check(!theta0.allFinite(), "theta0", "initial estimate must be finite");
-    p.check(!(scaling.peak_decay >= S(0)) || !std::isfinite(scaling.peak_decay), "peak_decay",
-            "must be finite and >= 0");
+    check_gains(p, gamma, theta0, scaling);
     return p;
   }
 };
