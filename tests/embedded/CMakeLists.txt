@@ -1,0 +1,27 @@
+# The core on a Cortex-M4F: cross build with gcc-arm-none-eabi, run under qemu-system-arm, and
+# compare with the host float build. Registered only when both tools are installed
+# (scripts/install-deps installs them).
+find_program(DREM_ARM_GXX arm-none-eabi-g++)
+find_program(DREM_QEMU_ARM qemu-system-arm)
+if(NOT DREM_ARM_GXX OR NOT DREM_QEMU_ARM)
+  message(STATUS "drem: no arm-none-eabi-g++ or qemu-system-arm; the embedded test is not registered")
+  return()
+endif()
+
+add_executable(drem_embedded_record record_samples.cpp)
+target_link_libraries(drem_embedded_record PRIVATE drem_warnings)
+
+set(samples_inc ${CMAKE_CURRENT_BINARY_DIR}/host_samples.inc)
+add_custom_command(OUTPUT ${samples_inc} COMMAND drem_embedded_record ${samples_inc}
+  DEPENDS drem_embedded_record)
+add_executable(drem_embedded_host host_program.cpp ${samples_inc})
+target_link_libraries(drem_embedded_host PRIVATE drem::drem drem_warnings)
+target_include_directories(drem_embedded_host PRIVATE ${PROJECT_SOURCE_DIR}/embedded)
+target_compile_definitions(drem_embedded_host PRIVATE DREM_SAMPLES_INC="${samples_inc}")
+target_compile_options(drem_embedded_host PRIVATE -fno-exceptions -fno-rtti -ffp-contract=off)
+
+add_test(NAME embedded.cortex_m4_float_estimates_match_the_host_float_build
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run.sh ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/m4 $<TARGET_FILE:drem_embedded_record>
+          $<TARGET_FILE:drem_embedded_host>)
+set_tests_properties(embedded.cortex_m4_float_estimates_match_the_host_float_build PROPERTIES TIMEOUT 900)

@@ -1,0 +1,57 @@
+#!/usr/bin/env python3
+"""Compares the Cortex-M4F program's output with the host float build's, value by value.
+
+Each line is "k v1 v2 ..." with every value a float's bit pattern in hex. Both runs must report
+the same samples; values must agree within --rtol (relative to max(1, |host value|)). Prints the
+largest difference found, in ulps and relative.
+"""
+import argparse
+import struct
+import sys
+
+
+def parse(path):
+    rows, extra = {}, {}
+    with open(path) as f:
+        for line in f:
+            parts = line.split()
+            if not parts:
+                continue
+            if parts[0].isdigit():
+                rows[int(parts[0])] = [struct.unpack(">f", bytes.fromhex(p))[0] for p in parts[1:]]
+            else:
+                extra[parts[0]] = parts[1:]
+    return rows, extra
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("target")
+    ap.add_argument("host")
+    ap.add_argument("--rtol", type=float, default=1e-5)
+    args = ap.parse_args()
+    target, extra = parse(args.target)
+    host, _ = parse(args.host)
+    if not host:
+        print("compare: the host run printed no estimates", file=sys.stderr)
+        return 1
+    if sorted(target) != sorted(host):
+        print(f"compare: samples differ: target {sorted(target)[:5]}..., host {sorted(host)[:5]}...",
+              file=sys.stderr)
+        return 1
+    worst, worst_at = 0.0, None
+    for k in host:
+        for i, (a, b) in enumerate(zip(target[k], host[k])):
+            rel = abs(a - b) / max(1.0, abs(b))
+            if rel > worst:
+                worst, worst_at = rel, (k, i, a, b)
+    print(f"compare: {len(host)} samples, largest relative difference {worst:.3g}"
+          + (f" at sample {worst_at[0]} value {worst_at[1]} ({worst_at[2]!r} vs {worst_at[3]!r})"
+             if worst_at else ""))
+    if "stack_bytes" in extra:
+        print(f"compare: target stack high-water mark {extra['stack_bytes'][0]} bytes")
+    return 0 if worst <= args.rtol else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

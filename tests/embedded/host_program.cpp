@@ -1,0 +1,16 @@
+// The embedded program's computation built for the host (float), printing the same lines the
+// target prints through semihosting, for the comparison in compare.cmake.
+#include <cstdio>
+
+#include "program.hpp"
+
+namespace {
+struct StdoutSink {
+  void line(const char* s) { std::fputs(s, stdout); }
+};
+}  // namespace
+
+int main() {
+  StdoutSink sink;
+  return dremlib::embedded::run_program(sink);
+}

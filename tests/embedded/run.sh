@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# Cross-builds the embedded program for Cortex-M4F, runs it under qemu-system-arm (MPS2 AN386,
+# semihosting), runs the same computation in the host float build, and compares the two.
+# usage: run.sh SOURCE_DIR WORK_DIR RECORDER HOST_PROGRAM
+set -euo pipefail
+src=$1 work=$2 recorder=$3 host=$4
+mkdir -p "$work"
+"$recorder" "$work/samples.inc.new"
+cmp -s "$work/samples.inc.new" "$work/samples.inc" 2>/dev/null || mv "$work/samples.inc.new" "$work/samples.inc"
+cmake -S "$src/embedded" -B "$work/build" -DCMAKE_TOOLCHAIN_FILE="$src/cmake/arm-none-eabi.cmake" \
+  -DCMAKE_BUILD_TYPE=Release -DDREM_SAMPLES_INC="$work/samples.inc" > "$work/configure.log"
+cmake --build "$work/build" > "$work/build.log" 2>&1 || { cat "$work/build.log"; exit 1; }
+grep -E "FLASH|RAM" "$work/build.log" || true
+arm-none-eabi-size -A "$work/build/drem_m4" | grep -E "^\.(text|rodata|data|bss|stack) "
+timeout 300 qemu-system-arm -M mps2-an386 -nographic -monitor none -serial none \
+  -semihosting-config enable=on,target=native -kernel "$work/build/drem_m4" > "$work/target.txt" 2>&1
+"$host" > "$work/host.txt"
+/usr/bin/python3 "$src/tests/embedded/compare.py" "$work/target.txt" "$work/host.txt"
