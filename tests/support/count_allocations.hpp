@@ -19,6 +19,9 @@ long allocations_during(F&& f) {
 }
 }  // namespace dremlib::test
 
+// The replacements pair malloc with free by design; GCC cannot see that across the boundary.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+
 void* operator new(std::size_t n) {
   ++dremlib::test::g_allocations;
   if (void* p = std::malloc(n ? n : 1)) return p;
