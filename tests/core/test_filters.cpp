@@ -166,3 +166,43 @@ TYPED_TEST(FilterFloatAndDouble, high_pass_of_a_ramp_is_exact_to_scalar_precisio
 }
 
 }  // namespace
+
+namespace {
+
+// The increment form: D = e^{A h} - I is accurate to epsilon of itself even when A h is tiny,
+// where forming e^{A h} and subtracting I would keep only eps / |A h| of it.
+TEST(Discretization, increment_matrix_is_accurate_to_epsilon_of_itself_for_tiny_steps) {
+  for (double lh : {1e-2, 1e-5, 1e-9}) {
+    const double l = 50.0, h = lh / l;
+    dremlib::Discretization<double, 1, 1> d(Eigen::Matrix<double, 1, 1>(-l),
+                                            Eigen::Matrix<double, 1, 1>(1.0),
+                                            std::array<Hold, 1>{Hold::zero_order});
+    d.prepare(h);
+    const double want = std::expm1(-lh);
+    EXPECT_LT(std::abs(d.ad_minus_identity()(0, 0) - want), 4e-16 * std::abs(want)) << lh;
+    EXPECT_LT(std::abs(d.now()(0, 0) - (-want / l)), 4e-16 * std::abs(want / l)) << lh;
+  }
+}
+
+// A float chain at 100 kHz (l h = 5e-4) keeps float accuracy over a long run: the compensated
+// increment form against the same chain in double.
+TEST(LagChain, float_chain_at_100_khz_stays_within_float_accuracy_of_double) {
+  const double l = 50.0, h = 1e-5;
+  dremlib::LagChain<float, 2> f(float(l), Hold::first_order);
+  dremlib::LagChain<double, 2> d(l, Hold::first_order);
+  f.reset(Eigen::Matrix<float, 1, 1>(0.0f));
+  d.reset(Eigen::Matrix<double, 1, 1>(0.0));
+  double worst = 0.0;
+  for (int k = 1; k <= 200000; ++k) {
+    const double t = k * h, v = 1.0 + std::sin(30 * t);
+    f.step(Eigen::Matrix<float, 1, 1>(float(v)), float(h));
+    d.step(Eigen::Matrix<double, 1, 1>(v), h);
+    for (int i = 1; i <= 2; ++i) {
+      const double ref = d.state(i)(0);
+      worst = std::max(worst, std::abs(f.state(i)(0) - ref) / std::abs(ref));
+    }
+  }
+  EXPECT_LT(worst, 2e-6) << "float relative error of the states";
+}
+
+}  // namespace

@@ -1,12 +1,16 @@
 // drem/signal/elementwise_lag.hpp: the scalar filter b/(p+a) applied to every entry of a matrix.
 //
 // X' = -a X + b V entry by entry, discretised exactly for the declared hold (phi_functions.hpp):
-//   X_{k+1} = e^{-a h} X_k + now V_k + next V_{k+1}.
+//   X_{k+1} = X_k + expm1(-a h) X_k + now V_k + next V_{k+1},
+// in increment form into a compensated sum (compensated.hpp).
 // Used for the Kreisselmeier extension (a, b = 1; regression/kreisselmeier.hpp) and for the
 // post-filter 50/(p+50) of seed 002 (a = b = 50). a >= 0 (a = 0 is an exact integrator).
 #pragma once
 
+#include <cmath>
+
 #include "drem/common.hpp"
+#include "drem/signal/compensated.hpp"
 #include "drem/signal/phi_functions.hpp"
 
 namespace dremlib {
@@ -19,17 +23,18 @@ class ElementwiseLag {
   ElementwiseLag() = default;
   ElementwiseLag(S a, S b, Hold hold, Eigen::Index rows = R, Eigen::Index cols = C)
       : a_(a), b_(b), hold_(hold) {
-    x_.setZero(rows, cols);
+    x_.set(Value::Zero(rows, cols));
     v_.setZero(rows, cols);
+    inc_.setZero(rows, cols);
   }
 
   /// Zero state; v0 is the input at the first sample.
   void reset(const Value& v0) {
-    x_.setZero(v0.rows(), v0.cols());
+    x_.set(Value::Zero(v0.rows(), v0.cols()));
     v_ = v0;
   }
   void reset(const Value& x0, const Value& v0) {
-    x_ = x0;
+    x_.set(x0);
     v_ = v0;
   }
 
@@ -38,13 +43,15 @@ class ElementwiseLag {
     if (h != h_) {
       h_ = h;
       c_ = LagStep<S>::make(a_, b_, h, hold_);
+      decay_m1_ = std::expm1(-a_ * h);
     }
-    x_ = c_.decay * x_ + c_.now * v_ + c_.next * v;
+    inc_ = decay_m1_ * x_.value() + c_.now * v_ + c_.next * v;
+    x_.add(inc_);
     v_ = v;
-    return x_;
+    return x_.value();
   }
 
-  const Value& value() const { return x_; }
+  const Value& value() const { return x_.value(); }
   const Value& input() const { return v_; }
 
  private:
@@ -52,7 +59,9 @@ class ElementwiseLag {
   Hold hold_ = Hold::first_order;
   S h_ = S(-1);
   LagStep<S> c_;
-  Value x_, v_;
+  S decay_m1_ = S(0);
+  Compensated<Value> x_;
+  Value v_, inc_;
 };
 
 }  // namespace dremlib

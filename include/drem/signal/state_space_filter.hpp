@@ -5,12 +5,17 @@
 // the building block of every filter in drem, including the generator-coupled banks of seed 000
 // (A = -l I - G^T).
 //
+// Each step adds the increment D x_k + Gnow v_k + Gnext v_{k+1} (D = e^{A h} - I) to a compensated
+// state (compensated.hpp), so neither the coefficients nor the state lose accuracy when the
+// filter is slow against the sampling rate, in double or in float.
+//
 // Inputs: v_{k+1} at t_{k+1} and h = t_{k+1} - t_k. State: x(t_k). No heap after construction.
 #pragma once
 
 #include <array>
 
 #include "drem/common.hpp"
+#include "drem/signal/compensated.hpp"
 #include "drem/signal/discretization.hpp"
 
 namespace dremlib {
@@ -32,25 +37,29 @@ class StateSpaceFilter {
 
   StateSpaceFilter(const StateMatrix& a, const InputMatrix& b, const std::array<Hold, MaxM>& holds)
       : disc_(a, b, holds) {
-    x_.setZero(a.rows());
+    x_.set(State::Zero(a.rows()));
     v_.setZero(b.cols());
+    inc_.setZero(a.rows());
   }
 
   /// Sets x(t_0) = x0 and the input at t_0.
   void reset(const State& x0, const Input& v0) {
-    x_ = x0;
+    x_.set(x0);
     v_ = v0;
   }
 
   /// Advances from t_k to t_k + h, with v the input at t_k + h.
   const State& step(const Input& v, S h) {
     disc_.prepare(h);
-    x_ = disc_.ad() * x_ + disc_.now() * v_ + disc_.next() * v;
+    inc_.noalias() = disc_.ad_minus_identity() * x_.value();
+    inc_.noalias() += disc_.now() * v_;
+    inc_.noalias() += disc_.next() * v;
+    x_.add(inc_);
     v_ = v;
-    return x_;
+    return x_.value();
   }
 
-  const State& state() const { return x_; }
+  const State& state() const { return x_.value(); }
   const Input& input() const { return v_; }
   const Disc& discretization() const { return disc_; }
 
@@ -61,8 +70,9 @@ class StateSpaceFilter {
     return holds;
   }
   Disc disc_;
-  State x_;
+  Compensated<State> x_;
   Input v_;
+  State inc_;
 };
 
 }  // namespace dremlib
