@@ -1,0 +1,8 @@
+// The adapters compiled into drem, one line each, in the order of `drem list` and --help.
+//   DREM_CLI_MODEL(NAME)     models/NAME.cpp defines    const ModelAdapter& NAME_model();
+//   DREM_CLI_SCENARIO(NAME)  scenarios/NAME.cpp defines const ScenarioAdapter& NAME_scenario();
+// (CMake picks up every .cpp under models/ and scenarios/ by itself.)
+
+DREM_CLI_MODEL(echo)
+
+DREM_CLI_SCENARIO(selftest)

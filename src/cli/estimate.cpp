@@ -1,0 +1,134 @@
+#include "estimate.hpp"
+
+#include <cstdio>
+#include <string>
+
+#include "background_writer.hpp"
+#include "csv.hpp"
+#include "errors.hpp"
+#include "progress.hpp"
+#include "signals.hpp"
+#include "text.hpp"
+
+namespace dremcli {
+
+namespace {
+
+// Bad rows shown one by one with --skip-bad-rows before only the count is kept.
+constexpr std::size_t max_warnings = 10;
+
+}  // namespace
+
+toml::table build_config(const std::optional<std::string>& file,
+                         const std::vector<std::string>& sets) {
+  toml::table root = file ? load_config_file(*file) : toml::table{};
+  for (const auto& s : sets) apply_set(root, s);
+  return root;
+}
+
+int run_estimate(const ModelAdapter& adapter, const EstimateOptions& options) {
+  // 1. Config and model: every usage error before any data is read.
+  ConfigReader config(build_config(options.config_file, options.sets));
+  config.add_hints(adapter.keys);
+  std::unique_ptr<Model> model = adapter.make(config);
+  config.finish();
+  if (options.every == 0) throw UsageError("--every must be at least 1");
+
+  std::vector<std::string> in_columns{"t"};
+  for (auto& c : model->inputs()) in_columns.push_back(std::move(c));
+  std::vector<std::string> out_columns{"t"};
+  for (auto& c : model->outputs()) out_columns.push_back(std::move(c));
+
+  // 2. Open both ends (input first: a bad input path must not truncate the output file).
+  CsvReader reader(options.input);
+  CsvWriter writer(options.output);
+  install_stop_handlers();
+
+  // 3. Header.
+  reader.read_header();
+  reader.select(in_columns);
+  writer.write_header(out_columns);
+  BackgroundCsvWriter rows_out(writer, out_columns.size());
+  // Before waiting for input, hand the rows so far to the writer, which writes them at once.
+  reader.on_refill([&rows_out] { rows_out.submit(); });
+  const auto flush_all = [&] {
+    rows_out.flush();
+    writer.flush();  // the header, when no row was written
+  };
+
+  // 4. Rows.
+  std::vector<double> in(in_columns.size());
+  std::vector<double> out(out_columns.size());
+  const std::span<const double> model_in(in.data() + 1, in.size() - 1);
+  const std::span<double> model_out(out.data() + 1, out.size() - 1);
+  const std::span<const double> out_row(out);
+
+  Progress progress(Progress::should_show(writer.fd()), reader.size());
+  std::uint64_t rows = 0;  // good rows
+  std::uint64_t bad = 0;
+  double prev_t = 0;
+  std::uint64_t prev_line = 0;
+  std::size_t until_write = 0;  // good rows to go before the next written one
+
+  const auto bad_row = [&](const std::string& message) {
+    const std::string text = reader.name() + ":" + std::to_string(reader.line()) + ": " + message;
+    if (!options.skip_bad_rows) {
+      progress.done();
+      flush_all();
+      throw DataError(text);
+    }
+    if (++bad <= max_warnings) {
+      progress.done();
+      std::fprintf(stderr, "drem: warning: %s (row skipped)\n", text.c_str());
+    }
+  };
+
+  for (;;) {
+    const CsvReader::Row r = reader.next(in);
+    if (r == CsvReader::Row::end) break;
+    if (r == CsvReader::Row::bad) {
+      bad_row(reader.error());
+      continue;
+    }
+    const double t = in[0];
+    if (rows > 0 && !(t > prev_t)) {
+      bad_row("column 't': " + format_number(t) + " is not after the previous time " +
+              format_number(prev_t) + " (line " + std::to_string(prev_line) + ")");
+      continue;
+    }
+    if (RowError e = model->update(t, model_in, model_out)) {
+      bad_row(*e);
+      continue;
+    }
+    prev_t = t;
+    prev_line = reader.line();
+    out[0] = t;
+    if (until_write == 0) {
+      rows_out.write_row(out_row);
+      until_write = options.every;
+    }
+    --until_write;
+    ++rows;
+    progress.tick(rows, reader.bytes_read());
+    if (stop_requested()) break;
+  }
+  progress.done();
+  flush_all();
+  reraise_stop_signal();
+
+  if (bad > max_warnings) {
+    std::fprintf(stderr, "drem: (%llu more bad rows not shown)\n",
+                 static_cast<unsigned long long>(bad - max_warnings));
+  }
+  if (bad > 0) {
+    std::fprintf(stderr, "drem: skipped %llu bad row%s\n", static_cast<unsigned long long>(bad),
+                 bad == 1 ? "" : "s");
+  }
+  if (rows == 0 && bad == 0) {
+    std::fprintf(stderr, "drem: warning: %s has a header but no data rows\n",
+                 reader.name().c_str());
+  }
+  return exit_ok;
+}
+
+}  // namespace dremcli
