@@ -4,5 +4,7 @@
 // (CMake picks up every .cpp under models/ and scenarios/ by itself.)
 
 DREM_CLI_MODEL(echo)
+DREM_CLI_MODEL(chirp)
 
 DREM_CLI_SCENARIO(selftest)
+DREM_CLI_SCENARIO(chirp)

@@ -1,0 +1,310 @@
+// drem/models/chirp/estimator.hpp: amplitude, frequency and phase of y = A sin(w0 t^n + phi)
+// (seed 001) by DREM, from samples of y.
+//
+// Chain, per sample (t_k, y_k), step h = t_k - t_{k-1} (or tau_k - tau_{k-1}, Config::clock):
+//   regressor.hpp   mu = (1, (tau - tau_a)/kappa, -I2) from two running integrals (eq. 8-9)
+//   m = T mu        T unit lower triangular: a change of coordinates (below); T = I at the start
+//   Kreisselmeier   [Psi | N]' = -a [Psi | N] + [m m^T | m y]  (eq. 13), first-order hold on the
+//                   products, exact per step (so Psi theta = N holds exactly whenever y = m^T theta
+//                   holds at the samples: the accuracy is all in m)
+//   mix             Delta = det Psi, Z = adj(Psi) N = Delta theta~  (eq. 14)
+//   Gradient        th_i <- c th_i + (1 - c) Z_i / Delta, c = exp(-gamma_i Delta^2 h)  (eq. 15)
+//   recovery        x'(t_a) = T^T th (the scaled state at the anchor, regressor.hpp), moved to
+//                   the newest sample, x = x(t_k) = Phi' x'(t_a) (scaled), then w0 = sqrt|x3|
+//                   (eq. 11), A = sqrt(x1^2 + x2^2 / (n^2 t^(2n-2) x3)) (eq. 12, which holds at
+//                   any t, with proj max(omega_min^2, x3) when omega_min > 0), and the phase,
+//                   which the paper does not give: the signal's phase at t_k is
+//                   psi = w0 t_k^n + phi = atan2(y(t_k), y'(t_k) / (w0 n t_k^(n-1))), so
+//                   phi = psi - w0 t_k^n wrapped to [0, 2 pi).
+// Estimate::theta is x(t_a) = (y, y', w0^2) at the anchor t_a (eq. 6): the paper's theta while
+// t_a = t0.
+//
+// Two exact changes of coordinates keep the numbers well conditioned on long records. Neither
+// changes Delta, and with equal gains (the paper's) neither changes the estimates at all in
+// exact arithmetic: the gradient step is then th <- c th + (1 - c) Psi^-1 N, linear in the
+// coordinates, and det of each change is 1. They only change the rounding.
+//  - Re-anchoring. With a fixed anchor, m grows like t^n and Psi like t^(2n) while Delta grows
+//    only like t^(2n-2) (t >> 1/a), so det and adj cancel ever more digits, and every error of
+//    the integrals reaches x(t0) through the lever arm tau - tau0. Once settled, and then every
+//    `reanchor` seconds, the anchor moves to the current sample t_k: since mu_old = Phi'^T mu_new,
+//    setting T <- T Phi'^T and restarting the integrals leaves m, Psi, N and the gradient
+//    untouched.
+//  - Decorrelation (Config::decorrelate). m3 = mu3 is close to the ramp -th2 mu2 / th3, nearly
+//    collinear with m2, so cond(Psi) ~ (omega * memory)^2 (float fails on the paper's example by
+//    t = 5 s). Whenever two columns of Psi have a correlation above 1/2, Psi = L D L^T is
+//    factored (L unit lower triangular) and the coordinates change by R = L^-1:
+//      T <- R T,  [Psi | N] <- [R Psi R^T | R N] (= [D | L^-1 N]),  th <- L^T th,
+//    so that m3 becomes close to y/w0^2 and m2 a centred ramp. The gradient restarts from the
+//    moved estimate (core Gradient); with different gains this would change its dynamics, so
+//    validate() asks for equal gains.
+//
+// settled: the gradient's w_i = exp(-gamma_i int Delta^2) is the share of the initial error of
+// th_i still left (exact without noise); settled means max_i w_i <= settle_w. At a change of
+// coordinates the gradient restarts with w = 1, so the reported w is the product of its w and the
+// w at every restart (exact for equal gains: all w_i are then equal).
+//
+// Rejected samples (status in the Estimate, state unchanged): t or y not finite, t < t0, t not
+// greater than the previous t, and any sample of an estimator whose configuration is invalid.
+//
+// Time is the type of the time stamps; it may be wider than S (Estimator<float, double>: float
+// arithmetic, double time stamps), see docs/chirp.md on float.
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <numbers>
+
+#include "drem/common.hpp"
+#include "drem/estimator/gradient.hpp"
+#include "drem/models/chirp/config.hpp"
+#include "drem/models/chirp/regressor.hpp"
+#include "drem/regression/mixing.hpp"
+#include "drem/signal/elementwise_lag.hpp"
+
+namespace dremlib::chirp {
+
+/// One measurement: the signal y at time t.
+template <Real S, Real Time = S>
+struct Sample {
+  Time t = Time(0);
+  S y = S(0);
+};
+
+/// What became of the last sample given to update().
+enum class Status {
+  ok,                   ///< taken
+  invalid_config,       ///< rejected: Config::validate() found problems
+  non_finite,           ///< rejected: t or y is not finite
+  before_t0,            ///< rejected: t < t0
+  time_not_increasing,  ///< rejected: t <= the previous sample's t
+  out_of_range,         ///< taken, but Delta or Z was not finite: the gradient kept its state
+};
+
+inline const char* to_string(Status s) {
+  switch (s) {
+    case Status::ok:
+      return "ok";
+    case Status::invalid_config:
+      return "invalid configuration";
+    case Status::non_finite:
+      return "t or y is not finite";
+    case Status::before_t0:
+      return "sample before t0";
+    case Status::time_not_increasing:
+      return "time not increasing";
+    case Status::out_of_range:
+      return "Delta or Z not finite (out of the floating-point range)";
+  }
+  return "?";
+}
+
+template <Real S, Real Time = S>
+struct Estimate {
+  using Vec3 = Vector<S, 3>;
+  Time t = Time(0);  ///< time of the last accepted sample (t0 before the first)
+  S A = S(0);        ///< amplitude
+  S omega0 = S(0);   ///< sqrt|th3|
+  S phi = S(0);      ///< phase in [0, 2 pi)
+  /// x(anchor) = (y, y', omega0^2) at t = anchor (the paper's theta while anchor = t0).
+  Vec3 theta = Vec3::Zero();
+  Time anchor = Time(0);
+  S delta = S(0);  ///< det Psi after the last sample
+  S w = S(1);      ///< share of the initial error still left (see the header)
+  bool settled = false;
+  Status status = Status::ok;
+  std::size_t samples = 0;         ///< samples taken
+  std::size_t reanchors = 0;       ///< anchor moves so far
+  std::size_t decorrelations = 0;  ///< changes of coordinates by L^-1 so far
+};
+
+template <Real S, Real Time = S>
+class Estimator {
+ public:
+  using Config = chirp::Config<S>;
+  using Sample = chirp::Sample<S, Time>;
+  using Estimate = chirp::Estimate<S, Time>;
+  using Vec3 = Vector<S, 3>;
+  using Mat3 = Matrix<S, 3, 3>;
+  using Augmented = Matrix<S, 3, 4>;  // [Psi | N]
+
+  Estimator() : Estimator(Config{}) {}
+  /// Takes all memory here; validate() is run once and its problems kept.
+  explicit Estimator(const Config& cfg)
+      : cfg_(cfg),
+        problems_(cfg.validate()),
+        reg_(Time(problems_.ok() ? cfg.n : S(3)), Time(problems_.ok() ? cfg.t0 : S(1)),
+             problems_.ok() ? cfg.nodes : 2),
+        ext_(cfg.a, S(1), Hold::first_order) {
+    gcfg_ = typename Gradient<S, 3>::Config(3);
+    gcfg_.gamma = cfg.gamma;
+    reset();
+  }
+
+  void reset() {
+    reg_.reset();
+    ext_.reset(Augmented::Zero());
+    gcfg_.theta0 = cfg_.theta0;
+    grad_ = Gradient<S, 3>(gcfg_);
+    t_ = Mat3::Identity();
+    w_carry_ = S(1);
+    started_ = false;
+    est_ = Estimate{};
+    est_.t = est_.anchor = Time(cfg_.t0);
+    anchor_tau_ = std::pow(Time(cfg_.t0), Time(cfg_.n));
+    anchor_scale_ = S(1);
+    recover();
+  }
+
+  /// Takes one sample; no allocation, no throw. A rejected sample leaves the state unchanged and
+  /// says why in status.
+  const Estimate& update(const Sample& s) {
+    if (!problems_.ok()) return reject(Status::invalid_config);
+    if (!std::isfinite(s.t) || !std::isfinite(s.y)) return reject(Status::non_finite);
+    if (s.t < Time(cfg_.t0)) return reject(Status::before_t0);
+    if (started_ && !(s.t > reg_.t())) return reject(Status::time_not_increasing);
+
+    const Time h_t = started_ ? s.t - reg_.t() : Time(0);
+    reg_.push(s.t, s.y);
+    products(t_ * reg_.mu(), s.y);
+    est_.t = s.t;
+    ++est_.samples;
+    est_.status = Status::ok;
+    if (!started_) {
+      started_ = true;
+      ext_.reset(products_);
+      set_anchor();
+      recover();
+      return est_;
+    }
+    const S h = S(cfg_.clock == Clock::t ? h_t : reg_.last_gap());
+    ext_.step(products_, h);
+    const Mat3 psi = ext_.value().template leftCols<3>();
+    const Vec3 nvec = ext_.value().col(3);
+    const auto mixed = mix(psi, nvec);
+    if (!grad_.update(mixed.delta, mixed.z, h)) est_.status = Status::out_of_range;
+    est_.delta = mixed.delta;
+    if (cfg_.decorrelate) decorrelate_if_needed(psi, s.y);
+    if (cfg_.reanchor > S(0) && settled() && s.t - reg_.anchor() >= Time(cfg_.reanchor)) {
+      t_ = t_ * reg_.transition().transpose();  // mu_old = Phi'^T mu_new: m is unchanged
+      reg_.reanchor();
+      set_anchor();
+      ++est_.reanchors;
+    }
+    recover();
+    return est_;
+  }
+
+  const Estimate& estimate() const { return est_; }
+  const Problems& problems() const { return problems_; }
+  bool valid() const { return problems_.ok(); }
+  const Config& config() const { return cfg_; }
+  const Regressor<S, Time>& regressor() const { return reg_; }
+  /// The gradient, in the current coordinates (its theta is T^-T x'(anchor)).
+  const Gradient<S, 3>& gradient() const { return grad_; }
+  /// The current change of coordinates m = T mu (unit lower triangular).
+  const Mat3& coordinates() const { return t_; }
+  /// [Psi | N] in the current coordinates.
+  const Augmented& extension() const { return ext_.value(); }
+
+ private:
+  static constexpr S max_correlation = S(0.5);
+
+  const Estimate& reject(Status why) {
+    est_.status = why;
+    return est_;
+  }
+
+  void products(const Vec3& m, S y) {
+    m_ = m;
+    products_.template leftCols<3>().noalias() = m * m.transpose();
+    products_.col(3) = m * y;
+  }
+
+  S w_now() const { return w_carry_ * grad_.w().maxCoeff(); }
+  bool settled() const { return w_now() <= cfg_.settle_w; }
+
+  void set_anchor() {
+    est_.anchor = reg_.anchor();
+    anchor_tau_ = reg_.anchor_tau();
+    anchor_scale_ = S(std::pow(reg_.anchor() / Time(cfg_.t0), Time(cfg_.n) - Time(1)));
+  }
+
+  S projected(S th3) const {
+    return cfg_.omega_min > S(0) ? std::max(cfg_.omega_min * cfg_.omega_min, th3) : std::abs(th3);
+  }
+
+  /// Psi = L D L^T; when two columns are correlated beyond max_correlation and Psi is positive
+  /// definite, changes the coordinates by L^-1 (see the header).
+  void decorrelate_if_needed(const Mat3& psi, S y) {
+    const S lim = max_correlation * max_correlation;
+    const bool correlated = psi(1, 0) * psi(1, 0) > lim * psi(0, 0) * psi(1, 1) ||
+                            psi(2, 0) * psi(2, 0) > lim * psi(0, 0) * psi(2, 2) ||
+                            psi(2, 1) * psi(2, 1) > lim * psi(1, 1) * psi(2, 2);
+    if (!correlated) return;
+    const S d0 = psi(0, 0);
+    if (!(d0 > S(0))) return;
+    const S l10 = psi(1, 0) / d0;
+    const S l20 = psi(2, 0) / d0;
+    const S d1 = psi(1, 1) - l10 * psi(1, 0);
+    if (!(d1 > S(0))) return;
+    const S e21 = psi(2, 1) - l20 * psi(1, 0);
+    const S l21 = e21 / d1;
+    const S d2 = psi(2, 2) - l20 * psi(2, 0) - l21 * e21;
+    if (!(d2 > S(0)) || !std::isfinite(l21)) return;
+    Mat3 r = Mat3::Identity();  // L^-1
+    r(1, 0) = -l10;
+    r(2, 1) = -l21;
+    r(2, 0) = l10 * l21 - l20;
+    Augmented moved;
+    moved.template leftCols<3>().noalias() = r * psi * r.transpose();
+    moved.col(3).noalias() = r * ext_.value().col(3);
+    products(r * m_, y);  // the held input, in the new coordinates
+    ext_.reset(moved, products_);
+    const Vec3& th = grad_.theta();  // th <- R^-T th = L^T th
+    gcfg_.theta0 = Vec3(th(0) + l10 * th(1) + l20 * th(2), th(1) + l21 * th(2), th(2));
+    w_carry_ = w_now();
+    grad_ = Gradient<S, 3>(gcfg_);
+    t_ = r * t_;
+    ++est_.decorrelations;
+  }
+
+  // A, omega0 and phi from the state at the newest sample, x'(t_k) = Phi' x'(t_a): the same in
+  // exact arithmetic as at the anchor (A^2 = y^2 + (dy/dtau / w0)^2 is constant along the
+  // signal), but taken where the data are, not extrapolated back to an anchor that may lie far
+  // beyond a short memory.
+  void recover() {
+    const Vec3 xa = t_.transpose() * grad_.theta();  // scaled state x'(t_a)
+    const Vec3 x = reg_.transition() * xa;           // x'(t_k)
+    const S kappa = reg_.kappa();
+    const S th3 = projected(x(2));
+    const S wp = std::sqrt(th3);
+    est_.omega0 = std::sqrt(std::abs(x(2)));
+    est_.A = std::sqrt(x(0) * x(0) + x(1) * x(1) / (kappa * kappa * th3));
+    constexpr Time two_pi = Time(2) * std::numbers::pi_v<Time>;
+    const Time psi = Time(std::atan2(x(0), x(1) / (kappa * wp)));  // w0 t_k^n + phi
+    const Time raw = psi - Time(wp) * (anchor_tau_ + reg_.tau_since_anchor());
+    Time phi = raw - two_pi * std::floor(raw / two_pi);
+    if (!(phi >= Time(0) && phi < two_pi)) phi = Time(0);  // rounding at a multiple of 2 pi
+    est_.phi = S(phi);
+    est_.theta = Vec3(xa(0), xa(1) * anchor_scale_, xa(2));
+    est_.w = w_now();
+    est_.settled = est_.samples > 0 && est_.w <= cfg_.settle_w;
+  }
+
+  Config cfg_;
+  Problems problems_;
+  Regressor<S, Time> reg_;
+  ElementwiseLag<S, 3, 4> ext_;
+  typename Gradient<S, 3>::Config gcfg_;
+  Gradient<S, 3> grad_;
+  Mat3 t_ = Mat3::Identity();
+  Vec3 m_ = Vec3::Zero();
+  Augmented products_ = Augmented::Zero();
+  S w_carry_ = S(1);
+  Time anchor_tau_ = Time(1);
+  S anchor_scale_ = S(1);
+  bool started_ = false;
+  Estimate est_;
+};
+
+}  // namespace dremlib::chirp

@@ -1,0 +1,162 @@
+// End to end: `drem estimate chirp` and `drem simulate chirp` on the built command (the adapter
+// src/cli/models/chirp.cpp, the scenario src/cli/scenarios/chirp.cpp, scenarios/chirp.toml).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "run_drem.hpp"
+
+namespace {
+
+using dremtest::run_drem;
+using dremtest::TempDir;
+
+// The paper's example from t_start to t_end at 10 kHz as CSV text (%.17g: exact doubles).
+std::string paper_csv(double t_start, double t_end) {
+  std::string text = "t,y\n";
+  char buf[96];
+  const long n = std::lround((t_end - t_start) * 1e4);
+  for (long k = 0; k <= n; ++k) {
+    const double t = t_start + k * 1e-4;
+    std::snprintf(buf, sizeof buf, "%.17g,%.17g\n", t, 1.5 * std::sin(2.1 * t * t * t));
+    text += buf;
+  }
+  return text;
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+std::vector<double> numbers_of(const std::string& line) {
+  std::vector<double> out;
+  std::istringstream in(line);
+  for (std::string field; std::getline(in, field, ',');) {
+    out.push_back(std::strtod(field.c_str(), nullptr));  // stod throws on denormals (w)
+  }
+  return out;
+}
+
+class CliChirp : public ::testing::Test {
+ protected:
+  dremtest::RunResult estimate(const std::string& csv, std::vector<std::string> extra) {
+    const std::string in = dir.write("data.csv", csv);
+    std::vector<std::string> args{"estimate", "chirp", "--input", in};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return run_drem(args);
+  }
+  TempDir dir;
+};
+
+TEST_F(CliChirp, estimates_the_paper_example_from_a_csv) {
+  const auto r = estimate(paper_csv(1.0, 6.0), {"--set", "signal.n=3", "--every", "10000"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto lines = lines_of(r.out);
+  ASSERT_EQ(lines.size(), 7u) << r.out;  // header, t = 1, 2, ..., 6
+  EXPECT_EQ(lines[0], "t,A,omega0,phi,theta1,theta2,theta3,delta,settled,w,anchor");
+  const auto first = numbers_of(lines[1]);
+  EXPECT_EQ(first[0], 1.0);
+  EXPECT_EQ(first[10], 1.0);  // anchor = t0 = the first t
+  EXPECT_EQ(first[8], 0.0);   // not settled
+  const auto last = numbers_of(lines.back());
+  EXPECT_EQ(last[0], 6.0);
+  EXPECT_NEAR(last[1], 1.5, 1.5e-10);
+  EXPECT_NEAR(last[2], 2.1, 2.1e-12);
+  EXPECT_NEAR(std::remainder(last[3], 2 * std::numbers::pi), 0.0, 1e-9);
+  EXPECT_EQ(last[8], 1.0);  // settled
+  EXPECT_NEAR(last[6], 2.1 * 2.1, 1e-10);
+}
+
+TEST_F(CliChirp, config_file_with_gains_per_element_and_without_decorrelation) {
+  const std::string cfg = dir.write("chirp.toml",
+                                    "[signal]\nn = 3.0\nt0 = 1.0\n[estimator]\n"
+                                    "gamma = [3.5, 3.0, 4.0]\ndecorrelate = false\n");
+  const auto r = estimate(paper_csv(1.0, 5.0), {"--config", cfg, "--every", "40000"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto last = numbers_of(lines_of(r.out).back());
+  EXPECT_NEAR(last[1], 1.5, 1e-6);
+  EXPECT_NEAR(last[2], 2.1, 1e-6);
+}
+
+TEST_F(CliChirp, a_row_before_signal_t0_is_a_data_error_or_skipped) {
+  const auto r =
+      estimate(paper_csv(1.0, 1.01), {"--set", "signal.n=3", "--set", "signal.t0=1.005"});
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("data.csv:2: t = 1 is before signal.t0 = 1.005"), std::string::npos)
+      << r.err;
+  const auto s = estimate(paper_csv(1.0, 1.01),
+                          {"--set", "signal.n=3", "--set", "signal.t0=1.005", "--skip-bad-rows"});
+  EXPECT_EQ(s.exit_code, 0) << s.err;
+  EXPECT_EQ(lines_of(s.out).size(), 1u + 51u);  // t = 1.005 ... 1.01
+}
+
+TEST_F(CliChirp, bad_config_is_reported_by_key_before_any_data) {
+  struct Case {
+    std::vector<std::string> sets;
+    std::string message;
+  };
+  const Case cases[] = {
+      {{}, "missing required config key 'signal.n'"},
+      {{"signal.n=1"}, "config key 'signal.n': must be finite and > 1"},
+      {{"signal.n=3", "signal.t0=0"}, "config key 'signal.t0': must be finite and > 0"},
+      {{"signal.n=3", "estimator.a=-1"}, "config key 'estimator.a': must be finite and > 0"},
+      {{"signal.n=3", "estimator.gamma=[1,2]"},
+       "config key 'estimator.gamma': needs one number or three, got 2 numbers"},
+      {{"signal.n=3", "estimator.gamma=[1,2,3]"},
+       "config key 'estimator.decorrelate': needs equal"},
+      {{"signal.n=3", "estimator.theta0=[0,0]"}, "config key 'estimator.theta0': needs three"},
+      {{"signal.n=3", "estimator.nodes=9"}, "config key 'estimator.nodes': must be in 2..8"},
+      {{"signal.n=3", "estimator.clock=s"}, "config key 'estimator.clock': must be \"t\" or"},
+      {{"signal.n=3", "estimator.gama=1"},
+       "unknown key 'estimator.gama' (did you mean 'estimator.gamma'?)"},
+      {{"signal.n=\"three\""}, "config key 'signal.n': expected a number"},
+  };
+  for (const auto& c : cases) {
+    std::vector<std::string> args;
+    for (const auto& s : c.sets) args.insert(args.end(), {"--set", s});
+    const auto r = estimate("t,y\n1,0\nbad row\n", args);
+    EXPECT_EQ(r.exit_code, 2) << c.message;
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << r.err;
+    EXPECT_EQ(r.out, "") << c.message;
+  }
+}
+
+TEST_F(CliChirp, simulate_runs_the_paper_example_and_summarises_it) {
+  const std::string out = (dir / "out").string();
+  const auto r = run_drem({"simulate", "chirp", "-o", out, "--set", "signal.t_end=5"},
+                          {.env = {{"DREM_PYTHON", "/nonexistent/python3"}}});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string summary = dremtest::read_file(dir / "out" / "summary.json");
+  for (const char* name : {"\"A\"", "\"omega0\"", "\"phi\""}) {
+    const auto at = summary.find(name);
+    ASSERT_NE(at, std::string::npos) << summary;
+    const auto rel = summary.find("\"rel_error\": ", at);
+    ASSERT_NE(rel, std::string::npos) << summary;
+    EXPECT_LT(std::stod(summary.substr(rel + 13)), 1e-9) << name << " in " << summary;
+  }
+  const auto lines = lines_of(dremtest::read_file(dir / "out" / "estimates.csv"));
+  EXPECT_EQ(lines.size(), 1u + 4001u);  // every 10th of 40001 samples
+  EXPECT_EQ(lines[0].rfind("t,y,A_true,A,", 0), 0u) << lines[0];
+}
+
+TEST_F(CliChirp, simulate_rejects_a_bad_scenario_key) {
+  const auto r =
+      run_drem({"simulate", "chirp", "-o", (dir / "out").string(), "--set", "signal.rate=-5"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("config key 'signal.rate': must be positive"), std::string::npos) << r.err;
+  const auto u =
+      run_drem({"simulate", "chirp", "-o", (dir / "out").string(), "--set", "estimator.nodes=1"});
+  EXPECT_EQ(u.exit_code, 2);
+  EXPECT_NE(u.err.find("config key 'estimator.nodes'"), std::string::npos) << u.err;
+}
+
+}  // namespace

@@ -1,0 +1,64 @@
+// The chirp estimator allocates nothing after construction: operator new is counted over
+// updates that include re-anchoring, decorrelation and rejected samples, float and double.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <new>
+
+#include "drem/models/chirp/estimator.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  std::free(p);
+}
+
+namespace {
+
+template <typename S, typename T>
+void updates_do_not_allocate() {
+  dremlib::chirp::Config<S> cfg;
+  cfg.reanchor = S(0.5);
+  dremlib::chirp::Estimator<S, T> est(cfg);
+  const long before = g_allocations.load();
+  for (int k = 0; k < 80000; ++k) {
+    const T t = T(1) + T(k) * T(1e-4);
+    est.update({t, S(1.5 * std::sin(2.1 * std::pow(double(t), 3.0)))});
+    if (k == 100) est.update({t, S(0)});  // rejected: time not increasing
+  }
+  est.reset();
+  const long after = g_allocations.load();
+  EXPECT_EQ(after - before, 0);
+  EXPECT_GT(est.config().reanchor, S(0));
+}
+
+TEST(ChirpNoAllocation, updates_reanchoring_and_decorrelation_allocate_nothing) {
+  updates_do_not_allocate<double, double>();
+  updates_do_not_allocate<float, float>();
+  updates_do_not_allocate<float, double>();
+}
+
+}  // namespace
