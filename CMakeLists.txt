@@ -9,6 +9,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 option(DREM_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
 option(DREM_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
 option(DREM_BUILD_CLI "Build the drem command" ${PROJECT_IS_TOP_LEVEL})
+option(DREM_BUILD_PYTHON "Build the Python module (when pybind11 and numpy are found)" ${PROJECT_IS_TOP_LEVEL})
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 include(GNUInstallDirs)
@@ -50,6 +51,10 @@ endif()
 
 if(DREM_BUILD_CLI AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/CMakeLists.txt)
   add_subdirectory(src/cli)
+endif()
+
+if(DREM_BUILD_PYTHON AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/python/CMakeLists.txt)
+  add_subdirectory(python)
 endif()
 
 if(DREM_BUILD_TESTS)
