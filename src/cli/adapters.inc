@@ -5,6 +5,8 @@
 
 DREM_CLI_MODEL(echo)
 DREM_CLI_MODEL(chirp)
+DREM_CLI_MODEL(timevarying)
 
 DREM_CLI_SCENARIO(selftest)
 DREM_CLI_SCENARIO(chirp)
+DREM_CLI_SCENARIO(nomoto)

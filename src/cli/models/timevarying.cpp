@@ -1,0 +1,275 @@
+// `drem estimate timevarying`: parameters a_k(t) of y' = sum_k a_k(t) f_k from known generators
+// (seed 000; the library model dremlib::timevarying, include/drem/models/timevarying/).
+//
+//   [model]       output = "y" (the column holding y); held = ["u", ...] (columns held between
+//                 samples: a regressor of held columns only is taken with zero-order hold)
+//   [[parameter]] name, regressor (a column, or an expression of columns, parsed by muparser),
+//                 generator = polynomial (degree) | sinusoid (omega, offset) |
+//                 exponential (rate, offset)
+//   [estimator]   models/timevarying.hpp
+//
+// Input columns: t, the output, then every column the regressors name (in order of first use);
+// a regressor may also use t itself.
+// Output columns: t, then for each parameter NAME, NAME_d1, ..., NAME_d(dim-1) (the parameter
+// and the derivatives its generator carries), then w, delta, converged (1 or 0).
+#include "models/timevarying.hpp"
+
+#include <muParser.h>
+
+#include <array>
+#include <cctype>
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "drem/models/timevarying/estimator.hpp"
+#include "model.hpp"
+#include "text.hpp"
+
+namespace dremcli {
+
+namespace {
+
+namespace tv = dremlib::timevarying;
+
+constexpr ConfigKey timevarying_keys[] = {
+    {"model.output", "string", "y", "input column holding the output y"},
+    {"model.held", "array of strings", "[]",
+     "input columns held between samples (a regressor of these only: zero-order hold)"},
+    {"parameter.N.name", "string", "", "name of parameter N (its output columns)"},
+    {"parameter.N.regressor", "string", "",
+     "its regressor f_N: an input column, or an expression of input columns and t (muparser)"},
+    {"parameter.N.generator", "string", "polynomial", "polynomial, sinusoid or exponential"},
+    {"parameter.N.degree", "integer", "0", "polynomial: the degree (>= 0)"},
+    {"parameter.N.omega", "number", "", "sinusoid: the known frequency [rad/s]"},
+    {"parameter.N.rate", "number", "", "exponential: the known rate [1/s]"},
+    {"parameter.N.offset", "boolean", "true", "sinusoid, exponential: plus an unknown constant"},
+    DREM_TIMEVARYING_ESTIMATOR_KEYS};
+
+// Input values by column index; the regressors' variables point into it. Fixed capacity, so the
+// addresses handed to muparser never move.
+constexpr std::size_t max_columns = 64;
+
+bool is_identifier(const std::string& s) {
+  if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) return false;
+  for (char c : s) {
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) return false;
+  }
+  return true;
+}
+
+// The names an expression uses besides muparser's functions and constants (_pi, _e): muparser's
+// variable factory is called once for each.
+std::vector<std::string> names_in(const std::string& expr) {
+  struct Found {
+    std::vector<std::string> names;
+    std::vector<std::unique_ptr<double>> storage;
+  } found;
+  mu::Parser p;
+  p.SetVarFactory(
+      [](const char* name, void* user) -> double* {
+        auto* f = static_cast<Found*>(user);
+        f->names.emplace_back(name);
+        f->storage.push_back(std::make_unique<double>(0.0));
+        return f->storage.back().get();
+      },
+      &found);
+  p.SetExpr(expr);
+  p.Eval();  // throws mu::ParserError for a malformed expression
+  return found.names;
+}
+
+class TimeVarying final : public Model {
+ public:
+  // Parses the regressors (ConfigError naming parameter.N.regressor for a bad one), takes a
+  // regressor whose every column is held with zero-order hold, and builds the estimator.
+  TimeVarying(ConfigReader& config, tv::Config<double> cfg, std::vector<std::string> names,
+              const std::vector<std::string>& regressors, std::string output,
+              const std::vector<std::string>& held)
+      : cfg_(cfg), names_(std::move(names)) {
+    columns_.push_back(std::move(output));
+    const auto is_held = [&held](const std::string& c) {
+      for (const auto& h : held) {
+        if (h == c) return true;
+      }
+      return false;
+    };
+    parsers_.resize(regressors.size());
+    direct_.assign(regressors.size(), -1);
+    for (std::size_t k = 0; k < regressors.size(); ++k) {
+      const std::string key = "parameter." + std::to_string(k) + ".regressor";
+      const std::string& r = regressors[k];
+      std::vector<std::string> used;
+      if (r == "t") {
+        direct_[k] = time_index;
+      } else if (is_identifier(r)) {  // a column by its name
+        direct_[k] = column(config, key, r);
+        used.push_back(r);
+      } else {
+        try {
+          used = names_in(r);
+          if (used.empty()) {
+            config.fail(key, "'" + r +
+                                 "' names no input column: a regressor is a function of measured "
+                                 "signals (for a term a(t) alone, add a column of ones)");
+          }
+          auto p = std::make_unique<mu::Parser>();
+          for (const auto& name : used) {
+            double* v =
+                name == "t" ? &t_ : &values_[static_cast<std::size_t>(column(config, key, name))];
+            p->DefineVar(name, v);
+          }
+          p->SetExpr(r);
+          p->Eval();  // compiles to bytecode now: later evaluations do not allocate
+          parsers_[k] = std::move(p);
+        } catch (const mu::ParserError& e) {
+          config.fail(key, "cannot parse '" + r + "': " + e.GetMsg());
+        }
+      }
+      bool all_held = !held.empty();
+      for (const auto& c : used) all_held = all_held && is_held(c);
+      if (all_held) cfg_.parameter[k].hold = dremlib::Hold::zero_order;
+    }
+    est_ = std::make_unique<tv::Estimator<double>>(cfg_);
+    for (int k = 0; k < cfg_.parameters; ++k) {
+      const int dim = cfg_.parameter[static_cast<std::size_t>(k)].dim();
+      outputs_.push_back(names_[static_cast<std::size_t>(k)]);
+      for (int j = 1; j < dim; ++j) {
+        outputs_.push_back(names_[static_cast<std::size_t>(k)] + "_d" + std::to_string(j));
+      }
+    }
+    for (const char* c : {"w", "delta", "converged"}) outputs_.emplace_back(c);
+  }
+
+  std::vector<std::string> inputs() const override { return columns_; }
+  std::vector<std::string> outputs() const override { return outputs_; }
+
+  RowError update(double t, std::span<const double> in, std::span<double> out) override {
+    for (std::size_t i = 0; i < in.size(); ++i) values_[i] = in[i];
+    t_ = t;
+    tv::Sample<double> s{t, values_[0], {}};
+    for (std::size_t k = 0; k < parsers_.size(); ++k) {
+      const double f = direct_[k] == time_index ? t
+                       : direct_[k] >= 0        ? values_[static_cast<std::size_t>(direct_[k])]
+                                                : parsers_[k]->Eval();
+      if (!std::isfinite(f)) {
+        return "regressor of parameter '" + names_[k] + "' is " + format_number(f) +
+               " at t = " + format_number(t);
+      }
+      s.f[k] = f;
+    }
+    const auto& e = est_->update(s);
+    if (!e.accepted) return "sample rejected by the estimator at t = " + format_number(t);
+    std::size_t o = 0;
+    for (int k = 0; k < e.parameters; ++k) {
+      for (int j = 0; j < e.dim[static_cast<std::size_t>(k)]; ++j) out[o++] = e.value(k, j);
+    }
+    out[o++] = e.w;
+    out[o++] = e.delta;
+    out[o++] = e.converged ? 1.0 : 0.0;
+    return std::nullopt;
+  }
+
+  const tv::Config<double>& config() const { return cfg_; }
+
+ private:
+  // Index of a column among the inputs, adding it when new.
+  int column(ConfigReader& config, const std::string& key, const std::string& name) {
+    for (std::size_t i = 0; i < columns_.size(); ++i) {
+      if (columns_[i] == name) return static_cast<int>(i);
+    }
+    if (columns_.size() >= max_columns) config.fail(key, "too many input columns");
+    columns_.push_back(name);
+    return static_cast<int>(columns_.size() - 1);
+  }
+
+  tv::Config<double> cfg_;
+  std::vector<std::string> names_;
+  std::vector<std::string> columns_;  // inputs: the output first, then the regressors' columns
+  std::vector<std::string> outputs_;
+  std::vector<std::unique_ptr<mu::Parser>> parsers_;
+  static constexpr int time_index = -2;
+  std::vector<int> direct_;  // column of a regressor given by name; -1 an expression; -2 t
+  std::array<double, max_columns> values_{};
+  double t_ = 0.0;                              // the variable t of the expressions
+  std::unique_ptr<tv::Estimator<double>> est_;  // ~120 kB: on the heap, built once
+};
+
+std::unique_ptr<Model> make_timevarying(ConfigReader& config) {
+  const std::string output = config.get("model.output", "y");
+  if (output.empty() || output == "t") {
+    config.fail("model.output", "must name the input column holding y (not 't')");
+  }
+  const auto held = config.get("model.held", std::vector<std::string>{});
+  for (const auto& h : held) {
+    if (h == output) config.fail("model.held", "the output '" + output + "' cannot be held");
+  }
+  const std::size_t n = config.array_size("parameter");
+  if (n == 0) config.fail("parameter", "at least one [[parameter]] table is needed");
+  if (n > static_cast<std::size_t>(tv::max_parameters)) {
+    config.fail("parameter", "at most " + std::to_string(tv::max_parameters) + " parameters, got " +
+                                 std::to_string(n));
+  }
+  tv::Config<double> cfg;
+  std::vector<std::string> names, regressors;
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::string base = "parameter." + std::to_string(k) + ".";
+    const std::string name = config.require<std::string>(base + "name");
+    if (name.empty() || name.find_first_of(",\"\r\n") != std::string::npos) {
+      config.fail(base + "name", "must be a non-empty column name without commas or quotes");
+    }
+    names.push_back(name);
+    regressors.push_back(config.require<std::string>(base + "regressor"));
+    tv::Parameter<double> p;
+    const std::string gen = config.get(base + "generator", "polynomial");
+    if (gen == "polynomial") {
+      p.generator = dremlib::GeneratorKind::polynomial;
+      p.degree = config.get(base + "degree", 0);
+    } else if (gen == "sinusoid") {
+      p.generator = dremlib::GeneratorKind::sinusoid;
+      p.omega = config.get(base + "omega", p.omega);  // absent: validate() names the key
+      p.with_offset = config.get(base + "offset", true);
+    } else if (gen == "exponential") {
+      p.generator = dremlib::GeneratorKind::exponential;
+      p.rate = config.get(base + "rate", p.rate);
+      p.with_offset = config.get(base + "offset", true);
+    } else {
+      config.fail(base + "generator",
+                  "must be \"polynomial\", \"sinusoid\" or \"exponential\", got \"" + gen + "\"");
+    }
+    cfg.add(p);
+  }
+  timevarying_cli::read_settings(config, cfg.estimator);
+  config.check(cfg.validate());
+  // Output column names: unique, and none of t, w, delta, converged.
+  std::vector<std::string> out{"t", "w", "delta", "converged"};
+  for (std::size_t k = 0; k < n; ++k) {
+    const int dim = cfg.parameter[k].dim();
+    for (int j = 0; j < dim; ++j) {
+      const std::string c = names[k] + (j ? "_d" + std::to_string(j) : std::string());
+      for (const auto& o : out) {
+        if (o == c) {
+          config.fail("parameter." + std::to_string(k) + ".name",
+                      "output column '" + c + "' would appear twice");
+        }
+      }
+      out.push_back(c);
+    }
+  }
+  return std::make_unique<TimeVarying>(config, cfg, names, regressors, output, held);
+}
+
+}  // namespace
+
+const ModelAdapter& timevarying_model() {
+  static const ModelAdapter adapter{
+      .name = "timevarying",
+      .summary = "a_k(t) of y' = sum_k a_k(t) f_k from known generators (seed 000)",
+      .keys = timevarying_keys,
+      .make = make_timevarying,
+  };
+  return adapter;
+}
+
+}  // namespace dremcli

@@ -1,0 +1,285 @@
+// The timevarying estimator on simulated plants: the paper's Nomoto figures (SPEC 2 references),
+// second order in h, the default settings on cases the paper does not have, float, noise, holds.
+// Every truth is the closed-form a(t), b(t) of a plant integrated by Boost.Odeint (cases.hpp).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "cases.hpp"
+
+namespace {
+
+namespace tv = dremlib::timevarying;
+using dremlib::test::Case;
+using dremlib::test::Errors;
+using dremlib::test::run_estimator;
+
+/// Settings as they are when every [estimator] key is left out.
+Case with_defaults(Case c) {
+  c.model.estimator = tv::Settings<double>{};
+  return c;
+}
+
+TEST(TimeVaryingNomoto, paper_settings_reach_the_spec_reference_at_1_khz) {
+  // SPEC 2, ref (1 kHz, first-order hold, exact steps): max error 2.5e-6; issue 3: at most 1e-5.
+  const auto c = dremlib::test::nomoto(1000.0);
+  double w2 = 0, w5 = 0, w10 = 0, d2 = 0, d3 = 0;
+  const Errors e =
+      run_estimator(c, dremlib::test::simulate(c), 3.0, 10.0, [&](const auto& s, const auto& out) {
+        const long ms = std::lround(s.t * 1000);
+        if (ms == 2000) w2 = out.w, d2 = out.delta;
+        if (ms == 3000) d3 = out.delta;
+        if (ms == 5000) w5 = out.w;
+        if (ms == 10000) w10 = out.w;
+      });
+  // Measured: a 2.54e-6, b 7.3e-7, a' 2.8e-7, b' 7.7e-8.
+  EXPECT_LT(e.a, 3e-6);
+  EXPECT_LT(e.b, 1e-6);
+  EXPECT_LT(e.a_d1, 4e-7);
+  EXPECT_LT(e.b_d1, 1.2e-7);
+  // SPEC 1.5 / 2 (continuous ref): w = 0.9986 at 2 s and 0.956 from 5 s on; |Delta| = 3.1e-3 at
+  // 2 s, 5.5e-3 at 3 s.
+  EXPECT_NEAR(w2, 0.9986, 1e-4);
+  EXPECT_NEAR(w5, 0.956, 5e-4);
+  EXPECT_NEAR(w10, w5, 1e-6);
+  EXPECT_NEAR(std::abs(d2), 3.1e-3, 0.05e-3);
+  EXPECT_NEAR(std::abs(d3), 5.5e-3, 0.05e-3);
+}
+
+TEST(TimeVaryingNomoto, error_falls_as_h_squared_when_h_halves) {
+  // First-order holds leave an O(h^2) regression error, and the estimator's steps add none.
+  for (const bool paper : {true, false}) {
+    auto c1000 = dremlib::test::nomoto(1000.0), c500 = dremlib::test::nomoto(500.0);
+    if (!paper) c1000 = with_defaults(c1000), c500 = with_defaults(c500);
+    const double e1000 = run_estimator(c1000, 3.0).worst();
+    const double e500 = run_estimator(c500, 3.0).worst();
+    // Measured: ratio 4.00 (paper) and 4.00 (defaults).
+    EXPECT_NEAR(e500 / e1000, 4.0, 0.1) << (paper ? "paper" : "defaults") << " " << e1000;
+  }
+}
+
+TEST(TimeVaryingNomoto, default_settings_are_exact_on_the_paper_example) {
+  const Errors e = run_estimator(with_defaults(dremlib::test::nomoto(1000.0)), 3.0);
+  EXPECT_LT(e.worst(), 2e-6);  // measured 1.49e-6
+  EXPECT_LT(e.a_d1, 3e-7);     // measured 1.7e-7
+}
+
+TEST(TimeVaryingNomoto, any_initial_output_gives_exact_estimates) {
+  // z(0) = y(0) makes the regression exact whatever y(0) (SPEC 5: the paper leaves it open).
+  auto c = dremlib::test::nomoto(1000.0);
+  c.run.y0 = 1.0;
+  EXPECT_LT(run_estimator(c, 3.0).worst(), 3e-6);
+  EXPECT_LT(run_estimator(with_defaults(c), 3.0).worst(), 3e-6);
+}
+
+TEST(TimeVaryingDefaults, converge_on_quadratic_a_and_linear_b_with_a_varying_input) {
+  // Issue 3: every [estimator] key left out, error at most 1e-3 after t = 5.
+  const Errors e = run_estimator(dremlib::test::quadratic_a_linear_b(), 5.0);
+  EXPECT_LT(e.worst(), 1e-5);  // measured 6.3e-6 (a), 3.6e-7 (b)
+  EXPECT_LT(e.a_d1, 5e-6);     // measured 3.7e-6
+}
+
+TEST(TimeVaryingDefaults, converge_on_sinusoidal_a_of_known_frequency_and_constant_b) {
+  const Errors e = run_estimator(dremlib::test::sinusoidal_a_constant_b(), 5.0);
+  EXPECT_LT(e.worst(), 1e-6);  // measured 3.2e-7
+  EXPECT_LT(e.a_d1, 5e-7);     // measured 1.6e-7
+}
+
+TEST(TimeVaryingDefaults, converge_on_exponential_a_of_known_rate_and_linear_b) {
+  // The paper's Corollary, which it states but does not implement.
+  const Errors e = run_estimator(dremlib::test::exponential_a_linear_b(), 5.0);
+  EXPECT_LT(e.worst(), 1e-6);  // measured 3.4e-7
+}
+
+TEST(TimeVaryingDefaults, instantaneous_mixing_with_more_rows_than_unknowns_is_exact_too) {
+  // Extension none with 7 constants for 5 unknowns: normal equations at every sample.
+  auto c = with_defaults(dremlib::test::nomoto(1000.0));
+  c.model.estimator.extension = tv::Extension::none;
+  c.model.estimator.set_lambdas({1, 2, 3, 4, 5, 6, 7});
+  EXPECT_LT(run_estimator(c, 3.0).worst(), 7e-6);  // measured 5.7e-6
+}
+
+template <typename S>
+class TimeVaryingScalar : public ::testing::Test {};
+using Scalars = ::testing::Types<float, double>;
+TYPED_TEST_SUITE(TimeVaryingScalar, Scalars);
+
+TYPED_TEST(TimeVaryingScalar, nomoto_and_the_default_cases_within_the_measured_tolerance) {
+  // Double reaches the sampling error (2.5e-6 paper, 1.5e-6 defaults); float is limited by its
+  // rounding in the mixing of a poorly conditioned stack. Measured in float: paper 5.1e-4,
+  // defaults 3.9e-4 on the Nomoto example; 1.27e-4, 1.06e-4, 1.04e-4 on the three default cases.
+  using S = TypeParam;
+  const bool is_float = std::is_same_v<S, float>;
+  const auto nomoto = dremlib::test::nomoto(1000.0);
+  const auto data = dremlib::test::simulate(nomoto);
+  EXPECT_LT(run_estimator<S>(nomoto, data, 3.0).worst(), is_float ? 1e-3 : 3e-6);
+  EXPECT_LT(run_estimator<S>(with_defaults(nomoto), data, 3.0).worst(), is_float ? 7e-4 : 2e-6);
+  EXPECT_LT(run_estimator<S>(dremlib::test::quadratic_a_linear_b(), 5.0).worst(),
+            is_float ? 2.5e-4 : 1e-5);
+  EXPECT_LT(run_estimator<S>(dremlib::test::sinusoidal_a_constant_b(), 5.0).worst(),
+            is_float ? 2e-4 : 1e-6);
+  EXPECT_LT(run_estimator<S>(dremlib::test::exponential_a_linear_b(), 5.0).worst(),
+            is_float ? 2e-4 : 1e-6);
+}
+
+TEST(TimeVaryingNoise, documented_settings_beat_the_paper_under_white_noise) {
+  // Noise of std 1e-3 on y (issue 3), five seeds; the error is max |a_hat - a|, |b_hat - b| over
+  // t in [3, 10]. docs/timevarying.md: paper 3.5e-3, defaults 1.1e-3, the best setting found
+  // (lambdas 5..25, gamma 0.5) 7.8e-4 (means over 20 seeds).
+  double paper = 0, defaults = 0, best = 0;
+  const int seeds = 5;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    const auto c = dremlib::test::nomoto(1000.0, 1e-3, static_cast<unsigned>(seed));
+    const auto data = dremlib::test::simulate(c);
+    paper += run_estimator(c, data, 3.0).worst() / seeds;
+    auto d = with_defaults(c);
+    defaults += run_estimator(d, data, 3.0).worst() / seeds;
+    d.model.estimator.set_lambdas({5, 10, 15, 20, 25});
+    d.model.estimator.gamma = 0.5;
+    best += run_estimator(d, data, 3.0).worst() / seeds;
+  }
+  // Measured over these five seeds: paper 3.07e-3, defaults 1.16e-3, best 9.7e-4.
+  EXPECT_GT(paper, 2e-3) << paper;
+  EXPECT_LT(defaults, 0.45 * paper) << defaults;
+  EXPECT_LT(best, 0.9 * defaults) << best;
+}
+
+TEST(TimeVaryingNoise, initial_error_removes_the_bias_of_a_bad_first_sample) {
+  // The first y is off by 0.01 (the rest exact): with initial_error the offset is estimated
+  // (the paper's Remark 2) and the parameters stay exact; without, it biases them.
+  auto c = with_defaults(dremlib::test::nomoto(1000.0));
+  auto data = dremlib::test::simulate(c);
+  data[0].y_measured += 0.01;
+  double offset = 0.0;
+  const Errors with = run_estimator(
+      c, data, 3.0, 1e300, [&](const auto&, const auto& out) { offset = out.initial_error; });
+  EXPECT_NEAR(offset, 0.01, 2e-4);
+  EXPECT_LT(with.worst(), 2e-4);
+  c.model.estimator.initial_error = false;
+  EXPECT_GT(run_estimator(c, data, 3.0).worst(), 10 * with.worst());
+}
+
+TEST(TimeVaryingHolds, zero_order_hold_on_a_held_input_is_exact) {
+  // y' = a + b u with constant a, b and u a staircase held between samples (u_held): y is then
+  // piecewise linear, so first-order hold on y and zero-order hold on u are both exact, and the
+  // estimates are exact to rounding. Taking u as first order instead is not.
+  Case c;
+  c.run.plant.f = [](double) { return 1.0; };
+  c.run.plant.a = dremlib::sim::Trajectory::constant(-0.7);
+  c.run.plant.b = dremlib::sim::Trajectory::constant(1.3);
+  c.run.plant.u = dremlib::sim::Trajectory(
+      [](double t, int) { return std::sin(2.0 * t) + 0.5 * std::cos(7.0 * t); });
+  c.run.plant.u_held = true;
+  c.run.rate = 100.0;
+  c.model.add(tv::Parameter<double>::polynomial(0));
+  c.model.add(tv::Parameter<double>::polynomial(0, dremlib::Hold::zero_order));
+  const auto data = dremlib::test::simulate(c);
+  const double held = run_estimator(c, data, 2.0).worst();
+  EXPECT_LT(held, 1e-10);  // measured 4e-13
+  c.model.parameter[1].hold = dremlib::Hold::first_order;
+  EXPECT_GT(run_estimator(c, data, 2.0).worst(), 1e-4);
+}
+
+TEST(TimeVaryingEstimator, kreisselmeier_equations_hold_exactly_at_every_sample) {
+  // R theta(t_k) = zeta for the true theta (and e(0) = 0), up to the regression's sampling error.
+  const auto c = with_defaults(dremlib::test::quadratic_a_linear_b());
+  const auto data = dremlib::test::simulate(c);
+  double worst = 0.0;
+  tv::Estimator<double> est(c.model);
+  for (const auto& s : data) {
+    est.update({s.t, s.y, {s.y * std::abs(s.y), s.u}});
+    if (s.t < 0.5) continue;
+    Eigen::Matrix<double, 6, 1> theta;
+    theta << s.a[0], s.a[1], s.a[2], s.b[0], s.b[1], 0.0;
+    const double scale = est.n().cwiseAbs().maxCoeff();
+    worst = std::max(worst, (est.m() * theta - est.n()).cwiseAbs().maxCoeff() / scale);
+  }
+  EXPECT_LT(worst, 1e-6);
+}
+
+TEST(TimeVaryingEstimator, energy_normalised_estimate_does_not_depend_on_the_scale_of_delta) {
+  // Multiplying the regressor f_1 by 1000 divides a_1 by 1000 and multiplies Delta by a constant;
+  // with the energy-normalised gain the estimate of 1000 a_1 is what it was.
+  const auto c = with_defaults(dremlib::test::nomoto(1000.0));
+  const auto data = dremlib::test::simulate(c);
+  tv::Estimator<double> plain(c.model), scaled(c.model);
+  double worst = 0.0;
+  for (const auto& s : data) {
+    const double f = s.y * std::abs(s.y);
+    const auto& e1 = plain.update({s.t, s.y, {f, s.u}});
+    const auto& e2 = scaled.update({s.t, s.y, {1000.0 * f, s.u}});
+    if (s.t < 1.0) continue;
+    worst = std::max(worst, std::abs(1000.0 * e2.value(0) - e1.value(0)) / std::abs(e1.value(0)));
+  }
+  EXPECT_LT(worst, 1e-8);
+}
+
+TEST(TimeVaryingEstimator, estimate_lays_out_each_parameter_with_its_derivatives) {
+  auto c = with_defaults(dremlib::test::quadratic_a_linear_b());
+  tv::Estimator<double> est(c.model);
+  EXPECT_EQ(est.states(), 5);
+  EXPECT_EQ(est.unknowns(), 6);
+  const auto& e = est.estimate();
+  EXPECT_EQ(e.parameters, 2);
+  EXPECT_EQ(e.offset[0], 0);
+  EXPECT_EQ(e.dim[0], 3);
+  EXPECT_EQ(e.offset[1], 3);
+  EXPECT_EQ(e.dim[1], 2);
+  EXPECT_EQ(e.theta.size(), 5);
+  EXPECT_FALSE(e.converged);
+  EXPECT_EQ(e.w, 1.0);
+}
+
+TEST(TimeVaryingEstimator, converged_follows_w_and_rho) {
+  auto c = dremlib::test::nomoto(1000.0);
+  c.model.estimator.rho = 0.97;  // the paper's raw gain: w falls to 0.956 (SPEC 1.5)
+  bool seen_false = false, seen_true = false;
+  run_estimator(c, dremlib::test::simulate(c), 0.0, 1e300, [&](const auto&, const auto& out) {
+    EXPECT_EQ(out.converged, out.w < 0.97);
+    (out.converged ? seen_true : seen_false) = true;
+  });
+  EXPECT_TRUE(seen_false);
+  EXPECT_TRUE(seen_true);
+}
+
+TEST(TimeVaryingEstimator, reset_replays_the_same_estimates) {
+  const auto c = with_defaults(dremlib::test::sinusoidal_a_constant_b());
+  const auto data = dremlib::test::simulate(c);
+  tv::Estimator<double> est(c.model);
+  std::vector<double> first;
+  for (const auto& s : data)
+    first.push_back(est.update({s.t, s.y, {s.y * std::abs(s.y), s.u}}).value(0));
+  est.reset();
+  for (std::size_t k = 0; k < data.size(); ++k) {
+    const auto& s = data[k];
+    ASSERT_EQ(est.update({s.t, s.y, {s.y * std::abs(s.y), s.u}}).value(0), first[k]) << k;
+  }
+}
+
+TEST(TimeVaryingEstimator, rejected_samples_leave_the_state_as_it_was) {
+  const auto c = with_defaults(dremlib::test::nomoto(1000.0));
+  const auto data = dremlib::test::simulate(c);
+  tv::Estimator<double> clean(c.model), dirty(c.model);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t k = 0; k < 3000; ++k) {
+    const auto& s = data[k];
+    const tv::Sample<double> sample{s.t, s.y, {s.y * std::abs(s.y), s.u}};
+    if (k % 500 == 250) {
+      EXPECT_FALSE(dirty.update({s.t, nan, sample.f}).accepted);
+      EXPECT_FALSE(dirty.update({s.t, s.y, {nan, s.u}}).accepted);
+      EXPECT_FALSE(dirty.update({nan, s.y, sample.f}).accepted);
+      if (k > 0) {
+        EXPECT_FALSE(dirty.update({data[k - 1].t, s.y, sample.f}).accepted);  // not after
+      }
+    }
+    const auto& a = clean.update(sample);
+    const auto& b = dirty.update(sample);
+    EXPECT_TRUE(b.accepted);
+    ASSERT_EQ(a.theta, b.theta) << k;
+    ASSERT_EQ(a.w, b.w);
+  }
+}
+
+}  // namespace
