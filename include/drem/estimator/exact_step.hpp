@@ -21,8 +21,9 @@ namespace dremlib {
 
 template <Real S>
 struct ScalarStep {
-  S c = S(1);  ///< exp(-k h): the factor on the previous estimate (and on w)
-  S b = S(0);  ///< (1 - c) / Delta: the factor on Z
+  S c = S(1);            ///< exp(-k h): the factor on the previous estimate (and on w)
+  S b = S(0);            ///< (1 - c) / Delta: the factor on Z
+  S one_minus_c = S(0);  ///< 1 - c, accurate also when c is within rounding of 1
 };
 
 /// Coefficients of th <- c th + b Z for gain gamma, Delta, scale s > 0 (s = 1: unnormalised).
@@ -36,10 +37,12 @@ ScalarStep<S> exact_step(S gamma, S delta, S scale, S h) {
     // One transcendental: c = 1 + expm1(-x) and phi_1(-x) = -expm1(-x) / x.
     const S em1 = std::expm1(-x);
     st.c = S(1) + em1;
+    st.one_minus_c = -em1;
     st.b = (x > S(0) ? -em1 / x : S(1)) * gamma * h * (r / scale);
   } else {
     st.c = std::exp(-x);
-    st.b = (S(1) - st.c) / delta;
+    st.one_minus_c = S(1) - st.c;
+    st.b = st.one_minus_c / delta;
   }
   return st;
 }

@@ -83,6 +83,7 @@ class FiniteTime {
     meter_ = ExcitationMeter<S>(cfg_.scaling);
     xi_.setZero(q);
     w_.setOnes(q);
+    one_minus_w_.setZero(q);
     prior_ = cfg_.theta0;
     theta_ = cfg_.theta0;
   }
@@ -109,11 +110,20 @@ class FiniteTime {
       if (i == 0 || cfg_.gamma(i) != cfg_.gamma(i - 1))
         st = exact_step(cfg_.gamma(i), delta, scale, h);
       xi_(i) = st.c * xi_(i) + st.b * z(i);
+      // 1 - w is carried by the same recursion as xi / theta, m <- c m + (1 - c) with 1 - c
+      // accurate, so that xi / (1 - w) stays exact in float even when each step moves w by
+      // less than its rounding (1 - w formed from the product of rounded c's does not).
+      one_minus_w_(i) = st.c * one_minus_w_(i) + st.one_minus_c;
       w_(i) *= st.c;
     }
     for (Eigen::Index i = 0; i < xi_.size(); ++i) {
-      const S wc = w_(i) < cfg_.rho ? w_(i) : cfg_.rho;
-      theta_(i) = wc < S(1) ? (xi_(i) + (w_(i) - wc) * prior_(i)) / (S(1) - wc) : prior_(i);
+      if (w_(i) < cfg_.rho) {
+        theta_(i) = xi_(i) / one_minus_w_(i);
+      } else if (cfg_.rho < S(1)) {
+        theta_(i) = (xi_(i) + (w_(i) - cfg_.rho) * prior_(i)) / (S(1) - cfg_.rho);
+      } else {
+        theta_(i) = prior_(i);  // rho = 1 and nothing learned yet (w = 1)
+      }
     }
     return true;
   }
@@ -123,6 +133,8 @@ class FiniteTime {
   /// xi = (1 - w) theta, the state the exactness rests on.
   const Vec& xi() const { return xi_; }
   const Vec& w() const { return w_; }
+  /// 1 - w, accumulated by xi's own recursion (no cancellation).
+  const Vec& one_minus_w() const { return one_minus_w_; }
   /// The prior carried along the generator, exp(G t) theta0.
   const Vec& prior() const { return prior_; }
   /// Element i is exact (w_i < rho, or w_i < 1 when rho = 1).
@@ -145,7 +157,7 @@ class FiniteTime {
   ExcitationMeter<S> meter_;
   S h_ = S(-1);
   Square e_;
-  Vec xi_, w_, prior_, theta_, tmp_;
+  Vec xi_, w_, one_minus_w_, prior_, theta_, tmp_;
 };
 
 }  // namespace dremlib

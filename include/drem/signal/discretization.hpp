@@ -72,7 +72,6 @@ class Discretization {
   using AugMatrix = Matrix<double, Aug, Aug, MaxAug, MaxAug>;
 
   Discretization() {
-    for (AugMatrix* m : {&x_, &e_, &t_}) m->setZero();
     for (StateMatrix* m : {&d_, &ad_}) m->setZero();
     now_.setZero();
     next_.setZero();
@@ -81,8 +80,7 @@ class Discretization {
   /// A is n x n, B is n x m; holds[j] is the hold of input j (first m entries used).
   Discretization(const StateMatrix& a, const InputMatrix& b, const std::array<Hold, MaxM>& holds)
       : a_(a.template cast<double>()), b_(b.template cast<double>()), holds_(holds) {
-    const Eigen::Index n = a.rows(), m = b.cols(), na = n + 2 * m;
-    for (AugMatrix* mat : {&x_, &e_, &t_}) mat->setZero(na, na);
+    const Eigen::Index n = a.rows(), m = b.cols();
     d_.setZero(n, n);
     ad_.setIdentity(n, n);
     now_.setZero(n, m);
@@ -95,18 +93,20 @@ class Discretization {
     h_ = h;
     ++exponentials_;
     const double hd = static_cast<double>(h);
-    const Eigen::Index n = a_.rows(), m = b_.cols();
-    x_.setZero();
-    x_.topLeftCorner(n, n) = a_ * hd;
-    x_.block(0, n, n, m) = b_ * hd;
-    x_.block(n, n + m, m, m).setIdentity();
-    detail::expm1_matrix(x_, e_, t_);
-    d_ = e_.topLeftCorner(n, n).template cast<S>();
+    const Eigen::Index n = a_.rows(), m = b_.cols(), na = n + 2 * m;
+    // The augmented matrices live on the stack only while the coefficients are formed, so a
+    // filter keeps just its coefficients (an estimator with many filters stays small).
+    AugMatrix x = AugMatrix::Zero(na, na), e(na, na), t(na, na);
+    x.topLeftCorner(n, n) = a_ * hd;
+    x.block(0, n, n, m) = b_ * hd;
+    x.block(n, n + m, m, m).setIdentity();
+    detail::expm1_matrix(x, e, t);
+    d_ = e.topLeftCorner(n, n).template cast<S>();
     ad_ = d_;
     ad_.diagonal().array() += S(1);
     for (Eigen::Index j = 0; j < m; ++j) {
-      const auto g1 = e_.block(0, n + j, n, 1);
-      const auto g2_over_h = e_.block(0, n + m + j, n, 1);
+      const auto g1 = e.block(0, n + j, n, 1);
+      const auto g2_over_h = e.block(0, n + m + j, n, 1);
       if (holds_[static_cast<std::size_t>(j)] == Hold::zero_order) {
         now_.col(j) = g1.template cast<S>();
         next_.col(j).setZero();
@@ -133,7 +133,6 @@ class Discretization {
   std::array<Hold, MaxM> holds_{};
   S h_ = S(-1);
   std::size_t exponentials_ = 0;
-  AugMatrix x_, e_, t_;
   StateMatrix d_, ad_;
   InputMatrix now_, next_;
 };
