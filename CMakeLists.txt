@@ -15,20 +15,22 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 include(GNUInstallDirs)
 
 # The header-only core: Eigen only, no exceptions or RTTI needed, no heap after construction.
-add_library(drem INTERFACE)
-add_library(drem::drem ALIAS drem)
-target_include_directories(drem INTERFACE
+# The target is drem_core (exported as drem::drem) so that the name drem is the command's.
+add_library(drem_core INTERFACE)
+add_library(drem::drem ALIAS drem_core)
+set_target_properties(drem_core PROPERTIES EXPORT_NAME drem)
+target_include_directories(drem_core INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(drem INTERFACE Eigen3::Eigen)
-target_compile_features(drem INTERFACE cxx_std_20)
+target_link_libraries(drem_core INTERFACE Eigen3::Eigen)
+target_compile_features(drem_core INTERFACE cxx_std_20)
 
 # Warnings for the project's own targets (not exported to consumers).
 add_library(drem_warnings INTERFACE)
 target_compile_options(drem_warnings INTERFACE -Wall -Wextra -Wpedantic)
 
 include(CMakePackageConfigHelpers)
-install(TARGETS drem EXPORT dremTargets)
+install(TARGETS drem_core EXPORT dremTargets)
 install(DIRECTORY include/drem DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
   PATTERN "sim" EXCLUDE)
 install(EXPORT dremTargets NAMESPACE drem:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/drem)

@@ -29,18 +29,18 @@ file(GLOB drem_cli_adapters CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/models/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/*.cpp)
 
-# The target is drem_cli (the name drem is the header-only library's); the file is drem.
-add_executable(drem_cli main.cpp registry.cpp ${drem_cli_adapters})
-target_link_libraries(drem_cli PRIVATE drem_cli_core drem::drem drem_warnings CLI11::CLI11
+# The command: target drem, file build/<preset>/drem (the library target is drem_core).
+add_executable(drem main.cpp registry.cpp ${drem_cli_adapters})
+target_link_libraries(drem PRIVATE drem_cli_core drem::drem drem_warnings CLI11::CLI11
   tomlplusplus::tomlplusplus muparser::muparser)
 if(TARGET drem::sim)
-  target_link_libraries(drem_cli PRIVATE drem::sim)
+  target_link_libraries(drem PRIVATE drem::sim)
 endif()
-target_compile_definitions(drem_cli PRIVATE DREM_VERSION="${PROJECT_VERSION}")
-set_target_properties(drem_cli PROPERTIES OUTPUT_NAME drem
+target_compile_definitions(drem PRIVATE DREM_VERSION="${PROJECT_VERSION}")
+set_target_properties(drem PROPERTIES OUTPUT_NAME drem
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
-install(TARGETS drem_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS drem RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/drem/scenarios
   FILES_MATCHING PATTERN "*.toml")
 install(FILES ${PROJECT_SOURCE_DIR}/python/drem_plot.py

@@ -19,9 +19,9 @@ add_executable(drem_chirp_figures chirp_figures.cpp)
 target_link_libraries(drem_chirp_figures PRIVATE drem::drem drem_warnings)
 
 # End to end through the drem command, when it is built.
-if(TARGET drem_cli)
+if(TARGET drem)
   drem_add_test(drem_chirp_cli_tests test_cli.cpp)
-  target_compile_definitions(drem_chirp_cli_tests PRIVATE DREM_EXE="$<TARGET_FILE:drem_cli>")
+  target_compile_definitions(drem_chirp_cli_tests PRIVATE DREM_EXE="$<TARGET_FILE:drem>")
   target_include_directories(drem_chirp_cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/cli)
-  add_dependencies(drem_chirp_cli_tests drem_cli)
+  add_dependencies(drem_chirp_cli_tests drem)
 endif()

@@ -23,10 +23,10 @@ add_test(NAME timevarying.compiles_and_runs_without_exceptions_or_rtti
   COMMAND drem_timevarying_no_exceptions_rtti)
 
 # End to end through the drem command: drem estimate timevarying and drem simulate nomoto.
-if(TARGET drem_cli AND TARGET drem::sim)
+if(TARGET drem AND TARGET drem::sim)
   drem_add_test(drem_timevarying_cli_tests test_cli.cpp LIBS drem::sim)
   target_compile_definitions(drem_timevarying_cli_tests PRIVATE
-    DREM_EXE="$<TARGET_FILE:drem_cli>")
+    DREM_EXE="$<TARGET_FILE:drem>")
   target_include_directories(drem_timevarying_cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/cli)
-  add_dependencies(drem_timevarying_cli_tests drem_cli)
+  add_dependencies(drem_timevarying_cli_tests drem)
 endif()
