@@ -4,9 +4,11 @@
 // (CMake picks up every .cpp under models/ and scenarios/ by itself.)
 
 DREM_CLI_MODEL(echo)
+DREM_CLI_MODEL(pmsm)
 DREM_CLI_MODEL(chirp)
 DREM_CLI_MODEL(timevarying)
 
 DREM_CLI_SCENARIO(selftest)
+DREM_CLI_SCENARIO(pmsm)
 DREM_CLI_SCENARIO(chirp)
 DREM_CLI_SCENARIO(nomoto)

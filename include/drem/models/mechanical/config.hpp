@@ -1,0 +1,65 @@
+// drem/models/mechanical/config.hpp: configuration of the mechanical model (seed 002's stage 2).
+//
+// The model (seed 002 eq. 1, second line, with T the torque signal):
+//     j theta'' = -f theta' + T - tau_L
+// is filtered by 1/(p+beta)^2 for each beta (eqs. 12-13, SPEC 4.3) into the regression
+//     1/(p+beta)^2[T] = j p^2/(p+beta)^2[theta] + f p/(p+beta)^2[theta] + tau_L 1/(p+beta)^2[1].
+// Units: those of the signals (theta in rad, T in N m give j in kg m^2, f in N m s, tau_L in N m;
+// a torque signal in other units scales all three alike).
+#pragma once
+
+#include <cmath>
+
+#include "drem/common.hpp"
+#include "drem/models/mechanical/filter_constants.hpp"
+#include "drem/models/mechanical/finite_time_drem.hpp"
+#include "drem/signal/hold.hpp"
+
+namespace dremlib::mechanical {
+
+/// The keys the mechanical configuration reports its problems under (the PMSM model prefixes
+/// them with "stage2.").
+struct Keys {
+  const char* betas = "betas";
+  const char* theta_hold = "theta_hold";
+  const char* torque_hold = "torque_hold";
+  DremKeys drem{};
+};
+
+template <Real S, int MaxBetas = 4>
+struct Config {
+  /// beta_1..beta_k [rad/s]: k >= 3 distinct constants (seed 002: 50, 75, 100).
+  FilterConstants<S, MaxBetas> betas{S(50), S(75), S(100)};
+  /// The angle and torque are smooth: first-order hold (SPEC 4.5: held piecewise constant
+  /// instead, j is off by 6 % at 100 kHz).
+  Hold theta_hold = Hold::first_order;
+  Hold torque_hold = Hold::first_order;
+  /// Start, scaling, extension and the finite-time estimator; prior (j, f, tau_L).
+  DremSettings<S> drem;
+
+  /// Seed 002's stage-2 settings: betas 50, 75, 100, mu_2 = 0 before 0.4 s and 5000 after,
+  /// instantaneous normal equations, gamma_2 = 5, rho = 0.9, unnormalised gain, prior 0.
+  static Config paper() {
+    Config c;
+    c.drem.mu = S(5000);
+    c.drem.start = S(0.4);
+    c.drem.extension = Extension::normal_equations;
+    c.drem.gamma = S(5);
+    c.drem.rho = S(0.9);
+    c.drem.scaling = {false, S(0)};
+    c.drem.equilibrated = false;
+    return c;
+  }
+
+  Problems validate(const Keys& k = {}) const {
+    Problems p = betas.validate(k.betas, 3);
+    p.check(theta_hold != Hold::zero_order && theta_hold != Hold::first_order, k.theta_hold,
+            "unknown hold");
+    p.check(torque_hold != Hold::zero_order && torque_hold != Hold::first_order, k.torque_hold,
+            "unknown hold");
+    p.append(drem.validate(k.drem));
+    return p;
+  }
+};
+
+}  // namespace dremlib::mechanical

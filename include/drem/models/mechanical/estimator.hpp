@@ -1,0 +1,243 @@
+// drem/models/mechanical/estimator.hpp: online estimation of inertia j, viscous friction f and a
+// constant load torque tau_L from an angle and a torque signal (seed 002's stage 2, SPEC 4.3).
+//
+// Model (seed 002 eq. 1, second line):   j theta'' = -f theta' + T - tau_L,   T the torque.
+// For each beta (eq. 12; the paper's eq. 13 prints (p+alpha)^2 in psi_2, a typo, SPEC 5):
+//     psi(beta) = 1/(p+beta)^2[T]
+//     phi(beta) = [p^2/(p+beta)^2[theta], p/(p+beta)^2[theta], 1/(p+beta)^2[1]]
+//     psi = phi eta,   eta = (j, f, tau_L)      (the order the regression fixes, SPEC 5)
+// stacked over k >= 3 betas and multiplied by mu(t) (eq. 13), made square (normal equations, eq. 7,
+// or the Kreisselmeier accumulation), mixed (eq. 8) and estimated in finite time (eqs. 9-10, 14):
+// see finite_time_drem.hpp.
+//
+// Filters (signal/lag_chain.hpp, stepped in increment form into compensated states): per beta one
+// chain 1/(p+beta), 1/(p+beta)^2 on the two channels (theta, 1) and one on T, each step the exact
+// solution for the declared hold (first-order by default for theta and T, SPEC 4.5),
+// p^j/(p+beta)^2 formed from the chain states without a numeric derivative. Initial state: the
+// machine at rest before the first sample (theta constant, T = 0, the step 1(t) starting at the
+// first sample), which makes the regression exact from the first sample when the rotor starts at
+// rest, whatever the angle. Otherwise an initial-condition transient (1 + beta t) e^{-beta t}
+// decays; the automatic start waits 15 time constants of the slowest beta.
+//
+// The angle may arrive wrapped to [0, 2 pi) (an encoder): only its unwrapped increments are used
+// (sample_status.hpp). The angle chain is kept relative to the newest sample: after each step the
+// constant theta_k is taken out of it, its states shifted by the exact steady state of that
+// constant, (theta_k / beta, theta_k / beta^2), which leaves every output p^j/(p+beta)^2, j >= 1,
+// unchanged (the exact discretisation has the continuous fixed point). So the chain never holds
+// the absolute angle: no cancellation of large numbers in p^2/(p+beta)^2 = v - 2 beta x_1 +
+// beta^2 x_2, whatever the angle has grown to, which keeps float accurate on long runs.
+//
+// Timing: t is double (a float clock loses the step length within seconds); h = t_k - t_{k-1} is
+// taken equal to the previous step when within 64 machine epsilons of it, so jitter in the last
+// bits of a time stamp does not recompute the exponentials (a shift of 64 eps h in time).
+//
+// Sample {t, theta, torque}; a sample with a non-finite value or a t not after the previous one is
+// rejected (reported in Estimate::status, counted in Estimate::rejected) and the state is kept.
+// All memory is taken at construction; update() allocates nothing and throws nothing.
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <limits>
+
+#include "drem/common.hpp"
+#include "drem/models/mechanical/config.hpp"
+#include "drem/models/mechanical/finite_time_drem.hpp"
+#include "drem/models/mechanical/sample_status.hpp"
+#include "drem/signal/lag_chain.hpp"
+
+namespace dremlib::mechanical {
+
+template <Real S>
+struct Sample {
+  double t = 0.0;   ///< [s]
+  S theta = S(0);   ///< mechanical angle [rad], wrapped to [0, 2 pi) or continuous
+  S torque = S(0);  ///< torque acting on the rotor [N m] (or any unit: j, f, tau_L follow it)
+};
+
+template <Real S>
+struct Estimate {
+  double t = 0.0;
+  S j = S(0);           ///< inertia [kg m^2]
+  S f = S(0);           ///< viscous friction [N m s]
+  S tau_L = S(0);       ///< load torque [N m]
+  S w = S(1);           ///< the largest w_i of the finite-time estimator (1 before any excitation)
+  S delta = S(0);       ///< Delta = det M of the newest sample
+  bool active = false;  ///< data enter the estimator (t past the start)
+  bool converged = false;  ///< every w_i < rho: the estimate is exact for exact data
+  SampleStatus status = SampleStatus::first;
+  long rejected = 0;  ///< samples rejected so far
+  long skipped = 0;   ///< estimator steps refused for a non-finite Delta or Z (overflow)
+};
+
+template <Real S, int MaxBetas = 4>
+class Estimator {
+ public:
+  using Config = mechanical::Config<S, MaxBetas>;
+  using Rows = Matrix<S, Eigen::Dynamic, 3, MaxBetas, 3>;
+  using Column = Vector<S, Eigen::Dynamic, MaxBetas>;
+  using Vec3 = Vector<S, 3>;
+
+  explicit Estimator(const Config& cfg = Config{}, const Keys& keys = Keys{})
+      : cfg_(cfg), problems_(cfg.validate(keys)) {
+    if (!problems_.ok()) return;
+    k_ = cfg_.betas.size();
+    for (int b = 0; b < k_; ++b) {
+      angle_chain_[b] = LagChain<S, 2, 2>(cfg_.betas[b], cfg_.theta_hold);
+      torque_chain_[b] = LagChain<S, 2, 1>(cfg_.betas[b], cfg_.torque_hold);
+    }
+    drem_ = FiniteTimeDrem<S, MaxBetas>(cfg_.drem);
+    start_after_ = cfg_.drem.start_time(cfg_.betas.smallest());
+    phi_.setZero(k_, 3);
+    psi_.setZero(k_);
+    reset();
+  }
+
+  /// Back to the state after construction.
+  void reset() {
+    started_ = false;
+    deferred_ = false;
+    origin_ = 0.0;
+    h_ = S(-1);
+    est_ = Estimate<S>{};
+    if (!problems_.ok()) {
+      est_.status = SampleStatus::invalid_config;
+      return;
+    }
+    drem_.reset();
+    est_.j = cfg_.drem.theta0(0);
+    est_.f = cfg_.drem.theta0(1);
+    est_.tau_L = cfg_.drem.theta0(2);
+  }
+
+  /// Keeps data out of the estimator until set_origin() (the PMSM model waits for its flux).
+  void defer_start() { deferred_ = true; }
+  /// The start is counted from t (instead of the first sample).
+  void set_origin(double t) {
+    deferred_ = false;
+    origin_ = t;
+  }
+
+  const Estimate<S>& update(const Sample<S>& s) {
+    if (!problems_.ok()) {
+      est_.status = SampleStatus::invalid_config;
+      return est_;
+    }
+    if (!(std::isfinite(s.t) && std::isfinite(s.theta) && std::isfinite(s.torque))) {
+      return reject(SampleStatus::rejected_non_finite);
+    }
+    if (!started_) {
+      start(s);
+      return est_;
+    }
+    const double dt = s.t - t_prev_;
+    if (!(dt > 0.0)) return reject(SampleStatus::rejected_time);
+    const S h = step_length(dt);
+
+    // The chain is relative to theta_{k-1}: its input goes from 0 to the increment.
+    const S d = angle_.next(s.theta);
+    for (int b = 0; b < k_; ++b) {
+      angle_chain_[b].step(typename LagChain<S, 2, 2>::Signal(d, S(1)), h);
+      torque_chain_[b].step(typename LagChain<S, 2, 1>::Signal(s.torque), h);
+    }
+    rereference(d);
+    t_prev_ = s.t;
+    form_rows(s.t);
+    drem_.step(phi_, psi_, h);
+    publish(s.t, SampleStatus::accepted);
+    return est_;
+  }
+
+  const Estimate<S>& estimate() const { return est_; }
+  const Problems& problems() const { return problems_; }
+  bool valid() const { return problems_.ok(); }
+  const Config& config() const { return cfg_; }
+  /// The stacked regression of the newest sample, mu(t) included: psi = phi eta.
+  const Rows& phi() const { return phi_; }
+  const Column& psi() const { return psi_; }
+  /// Seconds after the origin (first sample) at which data start to enter.
+  S start_after() const { return start_after_; }
+  const FiniteTimeDrem<S, MaxBetas>& drem() const { return drem_; }
+
+ private:
+  void start(const Sample<S>& s) {
+    started_ = true;
+    t_prev_ = s.t;
+    if (!deferred_) origin_ = s.t;
+    angle_.first(s.theta);
+    for (int b = 0; b < k_; ++b) {
+      // At rest before the first sample: theta constant (relative to itself 0, steady state 0),
+      // no torque, and the step 1(t) starting now.
+      angle_chain_[b].reset(typename LagChain<S, 2, 2>::Signal(S(0), S(1)));
+      torque_chain_[b].reset(typename LagChain<S, 2, 1>::Signal(s.torque));
+    }
+    form_rows(s.t);
+    drem_.first(phi_, psi_);
+    publish(s.t, SampleStatus::first);
+  }
+
+  const Estimate<S>& reject(SampleStatus why) {
+    ++est_.rejected;
+    est_.status = why;
+    return est_;
+  }
+
+  S step_length(double dt) {
+    S h = static_cast<S>(dt);
+    if (h_ > S(0) && std::abs(h - h_) <= S(64) * std::numeric_limits<S>::epsilon() * h_) return h_;
+    h_ = h;
+    return h;
+  }
+
+  // Subtracts the constant c from every chain's angle channel: the steady state of a constant c is
+  // (c / beta, c / beta^2), so the outputs p/(p+beta)^2 and p^2/(p+beta)^2 do not change.
+  void rereference(S c) {
+    for (int b = 0; b < k_; ++b) angle_chain_[b].shift(0, c);
+  }
+
+  bool active(double t) const { return !deferred_ && t - origin_ >= double(start_after_); }
+
+  void form_rows(double t) {
+    const S mu = active(t) ? cfg_.drem.mu : S(0);
+    for (int b = 0; b < k_; ++b) {
+      const auto& ch = angle_chain_[b];
+      phi_(b, 0) = mu * ch.output(2, 2)(0);  // p^2/(p+beta)^2 [theta]
+      phi_(b, 1) = mu * ch.output(1, 2)(0);  // p/(p+beta)^2 [theta]
+      phi_(b, 2) = mu * ch.state(2)(1);      // 1/(p+beta)^2 [1]
+      psi_(b) = mu * torque_chain_[b].state(2)(0);
+    }
+  }
+
+  void publish(double t, SampleStatus status) {
+    est_.t = t;
+    est_.status = status;
+    const Vec3& th = drem_.theta();
+    est_.j = th(0);
+    est_.f = th(1);
+    est_.tau_L = th(2);
+    est_.w = drem_.w();
+    est_.delta = drem_.delta();
+    est_.active = active(t);
+    est_.converged = drem_.converged();
+    est_.skipped = drem_.skipped();
+  }
+
+  Config cfg_;
+  Problems problems_;
+  int k_ = 0;
+  LagChain<S, 2, 2> angle_chain_[MaxBetas];
+  LagChain<S, 2, 1> torque_chain_[MaxBetas];
+  FiniteTimeDrem<S, MaxBetas> drem_;
+  AngleIncrement<S> angle_;
+  Rows phi_;
+  Column psi_;
+  Estimate<S> est_;
+  S start_after_ = S(0);
+  S h_ = S(-1);
+  double t_prev_ = 0.0;
+  double origin_ = 0.0;
+  bool started_ = false;
+  bool deferred_ = false;
+};
+
+}  // namespace dremlib::mechanical

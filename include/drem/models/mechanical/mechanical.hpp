@@ -1,0 +1,9 @@
+// drem/models/mechanical/mechanical.hpp: the mechanical model (seed 002's stage 2): j, f, tau_L
+// from an angle and a torque.
+#pragma once
+
+#include "drem/models/mechanical/config.hpp"
+#include "drem/models/mechanical/estimator.hpp"
+#include "drem/models/mechanical/filter_constants.hpp"
+#include "drem/models/mechanical/finite_time_drem.hpp"
+#include "drem/models/mechanical/sample_status.hpp"

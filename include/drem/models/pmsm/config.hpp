@@ -1,0 +1,129 @@
+// drem/models/pmsm/config.hpp: configuration of the PMSM estimator (seed 002, SPEC 4).
+//
+// Only the pole-pair count is required. The defaults are chosen to work on a motor nobody tuned
+// for (from 0.05 Ohm / 20 uH to 10 Ohm / 50 mH): each stage starts once its filters have settled
+// and its gain is normalised by the running peak of |Delta| (SPEC 1.5), so no mu or switch time
+// has to fit the motor; the regression is accumulated (Kreisselmeier) so that noise is averaged
+// and mixed equilibrated (mechanical/finite_time_drem.hpp), which keeps float as good as double.
+// Config::paper() is the paper's own settings (mu_1 = 2000 from 0.2 s, mu_2 = 5000 from 0.4 s,
+// instantaneous normal equations, unnormalised gains 5, rho 0.9).
+#pragma once
+
+#include <cmath>
+
+#include "drem/common.hpp"
+#include "drem/models/mechanical/config.hpp"
+#include "drem/models/mechanical/filter_constants.hpp"
+#include "drem/models/mechanical/finite_time_drem.hpp"
+#include "drem/signal/hold.hpp"
+
+namespace dremlib::pmsm {
+
+using mechanical::DremSettings;
+using mechanical::Extension;
+using mechanical::FilterConstants;
+
+/// The torque signal stage 2 is given.
+enum class Stage2Torque {
+  /// T / lambda_m = n_p i^T J C(theta) (no estimate in it): stage 2 estimates (j, f, tau_L) /
+  /// lambda_m and multiplies by stage 1's lambda_m-hat. Same regression, divided by the constant
+  /// lambda_m; exact as soon as both stages are, with no torque-filter transient to wait out after
+  /// stage 1 converges, so both stages run side by side.
+  per_unit_flux,
+  /// The paper's eq. 13: T-hat = n_p i^T J lambda-hat, lambda-hat = L-hat i + lambda_m-hat
+  /// C(theta),
+  /// filtered as it comes (stage 1's estimates at each instant).
+  estimated_flux,
+};
+
+/// Stage 1 (R, L, lambda_m), SPEC 4.2.
+template <Real S, int MaxAlphas = 4>
+struct Stage1Config {
+  /// alpha_1..alpha_k [rad/s], k >= 2 distinct (seed 002: 50, 100).
+  FilterConstants<S, MaxAlphas> alphas{S(50), S(100)};
+  /// Rate a of the extra filter a/(p+a) on every entry of mu Phi_1 and mu Psi_1 (seed 002: 50);
+  /// 0 switches it off.
+  S post_filter = S(50);
+  /// The inverter's voltage is piecewise constant; currents and angle are continuous: first-order
+  /// hold, error O(h^2). Held piecewise constant the current lags half a step and biases L in
+  /// proportion to h (SPEC 1.4; docs/pmsm.md).
+  Hold voltage_hold = Hold::zero_order;
+  Hold current_hold = Hold::first_order;
+  Hold angle_hold = Hold::first_order;  ///< the hold of C(theta)
+  /// Start, scaling, extension, estimator; prior (R, L, lambda_m).
+  DremSettings<S> drem;
+};
+
+template <Real S, int MaxAlphas = 4, int MaxBetas = 4>
+struct Config {
+  /// n_p, the number of pole pairs: required (0 means not given).
+  int pole_pairs = 0;
+  Stage1Config<S, MaxAlphas> stage1;
+  /// Stage 2 (j, f, tau_L), SPEC 4.3: the mechanical model; prior in physical units.
+  mechanical::Config<S, MaxBetas> stage2;
+  Stage2Torque stage2_torque = Stage2Torque::per_unit_flux;
+
+  /// Seed 002's settings (its motor has 5 pole pairs).
+  static Config paper(int pole_pairs = 5) {
+    Config c;
+    c.pole_pairs = pole_pairs;
+    c.stage1.alphas = {S(50), S(100)};
+    c.stage1.post_filter = S(50);
+    c.stage1.drem.mu = S(2000);
+    c.stage1.drem.start = S(0.2);
+    c.stage1.drem.extension = Extension::normal_equations;
+    c.stage1.drem.gamma = S(5);
+    c.stage1.drem.rho = S(0.9);
+    c.stage1.drem.scaling = {false, S(0)};
+    c.stage1.drem.equilibrated = false;
+    c.stage2 = mechanical::Config<S, MaxBetas>::paper();
+    c.stage2_torque = Stage2Torque::estimated_flux;
+    return c;
+  }
+
+  Problems validate() const {
+    Problems p;
+    p.check(pole_pairs < 1, "motor.pole_pairs",
+            "required: the number of pole pairs, a positive integer");
+    p.append(stage1.alphas.validate("stage1.alphas", 2));
+    p.check(!(std::isfinite(stage1.post_filter) && stage1.post_filter >= S(0)),
+            "stage1.post_filter", "must be finite and >= 0 [rad/s] (0: no post-filter)");
+    const auto hold_ok = [](Hold h) { return h == Hold::zero_order || h == Hold::first_order; };
+    p.check(!hold_ok(stage1.voltage_hold), "stage1.voltage_hold", "unknown hold");
+    p.check(!hold_ok(stage1.current_hold), "stage1.current_hold", "unknown hold");
+    p.check(!hold_ok(stage1.angle_hold), "stage1.angle_hold", "unknown hold");
+    p.append(stage1.drem.validate(stage1_keys()));
+    p.append(stage2.validate(stage2_keys()));
+    p.check(stage2_torque != Stage2Torque::per_unit_flux &&
+                stage2_torque != Stage2Torque::estimated_flux,
+            "stage2.torque", "unknown torque signal");
+    p.check(stage2_torque == Stage2Torque::per_unit_flux && !stage2.drem.theta0.isZero() &&
+                !(stage1.drem.theta0(2) > S(0)),
+            "stage2.theta0",
+            "a nonzero stage-2 prior with the per-unit-flux torque needs a positive "
+            "stage-1 lambda_m prior");
+    return p;
+  }
+
+  static mechanical::DremKeys stage1_keys() {
+    return {"stage1.extension",
+            "stage1.forgetting",
+            "stage1.mu",
+            "stage1.start",
+            "stage1.settle_time_constants",
+            "stage1.gamma",
+            "stage1.rho",
+            "stage1.peak_decay",
+            "stage1.theta0"};
+  }
+  static mechanical::Keys stage2_keys() {
+    return {"stage2.betas",
+            "stage2.theta_hold",
+            "stage2.torque_hold",
+            {"stage2.extension", "stage2.forgetting", "stage2.mu", "stage2.start",
+             "stage2.settle_time_constants", "stage2.gamma", "stage2.rho", "stage2.peak_decay",
+             "stage2.theta0"}};
+  }
+};
+
+}  // namespace dremlib::pmsm

@@ -1,0 +1,218 @@
+// drem/models/pmsm/estimator.hpp: online identification of a surface PMSM in two DREM stages
+// (seed 002, SPEC 4): R, L, lambda_m from currents, voltages and angle (stage 1, stage1.hpp),
+// then j, f, tau_L from the angle and the torque (stage 2, the mechanical model).
+//
+//   dremlib::pmsm::Config<double> cfg;   // only cfg.pole_pairs is required
+//   cfg.pole_pairs = 4;
+//   dremlib::pmsm::Estimator<double> est(cfg);   // all memory taken here; check est.valid()
+//   const auto& e = est.update({t, theta, i_alpha, i_beta, u_alpha, u_beta});
+//   e.R, e.L, e.lambda_m, e.j, e.f, e.tau_L, e.stage1.converged, e.stage2.w, ...
+//
+// Sample at t_k: theta the MECHANICAL angle (wrapped to [0, 2 pi) or continuous), i the
+// alpha-beta currents at t_k, u the alpha-beta voltage applied over [t_k, t_{k+1}) (as an
+// inverter holds it). Units: s, rad, A, V; estimates in Ohm, H, Wb, kg m^2, N m s, N m.
+//
+// Stage 2's torque (config.hpp, Stage2Torque): by default the torque per unit flux
+// n_p i^T J C(theta) (= T / lambda_m), whose estimates (j, f, tau_L) / lambda_m are multiplied by
+// stage 1's lambda_m-hat; or the paper's T-hat = n_p i^T J lambda-hat with lambda-hat = L-hat i +
+// lambda_m-hat C(theta) (eq. 13). (n_p i^T J lambda = n_p lambda_m i^T J C since i^T J i = 0.)
+//
+// A sample with a non-finite value or a t not after the previous one is rejected: reported in
+// Estimate::status, counted in Estimate::rejected, the state kept. update() allocates nothing
+// and throws nothing; an estimator built from an invalid configuration estimates nothing and
+// reports SampleStatus::invalid_config (problems() lists what is wrong).
+#pragma once
+
+#include <cmath>
+#include <limits>
+
+#include "drem/common.hpp"
+#include "drem/models/mechanical/estimator.hpp"
+#include "drem/models/mechanical/sample_status.hpp"
+#include "drem/models/pmsm/config.hpp"
+#include "drem/models/pmsm/stage1.hpp"
+
+namespace dremlib::pmsm {
+
+using mechanical::SampleStatus;
+
+template <Real S>
+struct Sample {
+  double t = 0.0;    ///< [s]
+  S theta = S(0);    ///< mechanical rotor angle [rad]
+  S i_alpha = S(0);  ///< stator currents [A]
+  S i_beta = S(0);
+  S u_alpha = S(0);  ///< stator voltage held over [t, t_next) [V]
+  S u_beta = S(0);
+};
+
+/// Diagnostics of one stage.
+template <Real S>
+struct StageReport {
+  S w = S(1);              ///< the largest w_i of the finite-time estimator
+  S delta = S(0);          ///< Delta of the newest sample
+  bool active = false;     ///< data enter this stage (past its start)
+  bool converged = false;  ///< w_i < rho for all i (stage 2: and stage 1 converged)
+  long skipped = 0;        ///< estimator steps refused for a non-finite Delta or Z (overflow)
+};
+
+template <Real S>
+struct Estimate {
+  double t = 0.0;
+  S R = S(0);         ///< [Ohm]
+  S L = S(0);         ///< [H]
+  S lambda_m = S(0);  ///< [Wb]
+  S j = S(0);         ///< [kg m^2]
+  S f = S(0);         ///< [N m s]
+  S tau_L = S(0);     ///< [N m]
+  StageReport<S> stage1, stage2;
+  SampleStatus status = SampleStatus::first;
+  long rejected = 0;  ///< samples rejected so far
+};
+
+template <Real S, int MaxAlphas = 4, int MaxBetas = 4>
+class Estimator {
+ public:
+  using Config = pmsm::Config<S, MaxAlphas, MaxBetas>;
+  using Mechanical = mechanical::Estimator<S, MaxBetas>;
+  using Two = Vector<S, 2>;
+
+  explicit Estimator(const Config& cfg) : cfg_(cfg), problems_(cfg.validate()) {
+    if (!problems_.ok()) {
+      est_.status = SampleStatus::invalid_config;
+      return;
+    }
+    stage1_ = Stage1<S, MaxAlphas>(cfg_.stage1);
+    typename Mechanical::Config m = cfg_.stage2;
+    if (per_unit()) {
+      const S lm0 = cfg_.stage1.drem.theta0(2);
+      m.drem.theta0 =
+          lm0 > S(0) ? Vector<S, 3>(cfg_.stage2.drem.theta0 / lm0) : Vector<S, 3>::Zero();
+    }
+    stage2_ = Mechanical(m, Config::stage2_keys());
+    reset();
+  }
+
+  void reset() {
+    if (!problems_.ok()) return;
+    started_ = false;
+    stage1_converged_at_ = std::numeric_limits<double>::quiet_NaN();
+    stage1_.reset();
+    stage2_.reset();
+    // The paper's torque carries stage 1's estimate: with the automatic start, stage 2 counts its
+    // settling time from the moment stage 1 has converged.
+    if (!per_unit() && !cfg_.stage2.drem.start) stage2_.defer_start();
+    est_ = Estimate<S>{};
+    publish(0.0, SampleStatus::first);
+  }
+
+  const Estimate<S>& update(const Sample<S>& s) {
+    if (!problems_.ok()) {
+      est_.status = SampleStatus::invalid_config;
+      return est_;
+    }
+    if (!(std::isfinite(s.t) && std::isfinite(s.theta) && std::isfinite(s.i_alpha) &&
+          std::isfinite(s.i_beta) && std::isfinite(s.u_alpha) && std::isfinite(s.u_beta))) {
+      return reject(SampleStatus::rejected_non_finite);
+    }
+    if (started_ && !(s.t - t_prev_ > 0.0)) return reject(SampleStatus::rejected_time);
+
+    const S e = S(cfg_.pole_pairs) * s.theta;
+    const Two c(std::cos(e), std::sin(e));
+    const Two i(s.i_alpha, s.i_beta);
+    const Two u(s.u_alpha, s.u_beta);
+    SampleStatus status = SampleStatus::accepted;
+    if (!started_) {
+      started_ = true;
+      t_first_ = s.t;
+      stage1_.first(i, u, c, mu1(s.t));
+      status = SampleStatus::first;
+    } else {
+      stage1_.step(i, u, c, mu1(s.t), step_length(s.t - t_prev_));
+    }
+    t_prev_ = s.t;
+    if (!per_unit() && std::isnan(stage1_converged_at_) && stage1_.drem().converged()) {
+      stage1_converged_at_ = s.t;
+      if (!cfg_.stage2.drem.start) stage2_.set_origin(s.t);
+    }
+    stage2_.update({s.t, s.theta, torque(i, c)});
+    publish(s.t, status);
+    return est_;
+  }
+
+  const Estimate<S>& estimate() const { return est_; }
+  const Problems& problems() const { return problems_; }
+  bool valid() const { return problems_.ok(); }
+  const Config& config() const { return cfg_; }
+  const Stage1<S, MaxAlphas>& stage1() const { return stage1_; }
+  const Mechanical& stage2() const { return stage2_; }
+
+ private:
+  bool per_unit() const { return cfg_.stage2_torque == Stage2Torque::per_unit_flux; }
+
+  S mu1(double t) const {
+    return t - t_first_ >= double(stage1_.start_after()) ? cfg_.stage1.drem.mu : S(0);
+  }
+
+  // The same rule as the mechanical model (mechanical/estimator.hpp): h equal to the previous
+  // step within 64 machine epsilons is taken as equal.
+  S step_length(double dt) {
+    S h = static_cast<S>(dt);
+    if (h_ > S(0) && std::abs(h - h_) <= S(64) * std::numeric_limits<S>::epsilon() * h_) return h_;
+    h_ = h;
+    return h;
+  }
+
+  // Stage 2's torque signal at this sample (i^T J x = -i_alpha x_beta + i_beta x_alpha).
+  S torque(const Two& i, const Two& c) const {
+    const S np = S(cfg_.pole_pairs);
+    if (per_unit()) return np * (-i(0) * c(1) + i(1) * c(0));
+    const auto& eta = stage1_.theta();
+    const Two lam = eta(1) * i + eta(2) * c;
+    return np * (-i(0) * lam(1) + i(1) * lam(0));
+  }
+
+  const Estimate<S>& reject(SampleStatus why) {
+    ++est_.rejected;
+    est_.status = why;
+    return est_;
+  }
+
+  void publish(double t, SampleStatus status) {
+    est_.t = t;
+    est_.status = status;
+    const auto& d1 = stage1_.drem();
+    const auto& eta1 = d1.theta();
+    est_.R = eta1(0);
+    est_.L = eta1(1);
+    est_.lambda_m = eta1(2);
+    est_.stage1.w = d1.w();
+    est_.stage1.delta = d1.delta();
+    est_.stage1.active = started_ && mu1(t) > S(0);
+    est_.stage1.converged = d1.converged();
+    est_.stage1.skipped = d1.skipped();
+    const auto& m = stage2_.estimate();
+    const S scale = per_unit() ? est_.lambda_m : S(1);
+    est_.j = scale * m.j;
+    est_.f = scale * m.f;
+    est_.tau_L = scale * m.tau_L;
+    est_.stage2.w = m.w;
+    est_.stage2.delta = m.delta;
+    est_.stage2.active = m.active;
+    est_.stage2.skipped = stage2_.drem().skipped();
+    est_.stage2.converged = m.converged && (per_unit() ? d1.converged() : true);
+  }
+
+  Config cfg_;
+  Problems problems_;
+  Stage1<S, MaxAlphas> stage1_;
+  Mechanical stage2_;
+  Estimate<S> est_;
+  S h_ = S(-1);
+  double t_first_ = 0.0;
+  double t_prev_ = 0.0;
+  double stage1_converged_at_ = 0.0;
+  bool started_ = false;
+};
+
+}  // namespace dremlib::pmsm

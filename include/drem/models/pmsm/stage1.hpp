@@ -1,0 +1,142 @@
+// drem/models/pmsm/stage1.hpp: stage 1 of seed 002, the electrical parameters eta_1 = (R, L,
+// lambda_m) of a surface PMSM (SPEC 4.2).
+//
+// From L i' = -R i - lambda_m n_p w J C(theta) + u (eq. 2) and n_p w J C(theta) = d/dt C(theta),
+// the filter 1/(p+alpha) gives for each alpha (eqs. 4-5, in drem's column convention):
+//     Psi_1 = 1/(p+alpha)[u]                                                     (2 x 1)
+//     Phi_1 = [1/(p+alpha)[i], p/(p+alpha)[i], p/(p+alpha)[C(theta)]]            (2 x 3)
+//     Psi_1 = Phi_1 eta_1,   C(theta) = (cos n_p theta, sin n_p theta)
+// with p/(p+alpha)[x] = x - alpha 1/(p+alpha)[x] (no numeric derivative). The k alphas are stacked
+// (2k x 3, eq. 6), multiplied by mu_1(t), every entry filtered by a/(p+a) (the paper's extra
+// 50/(p+50)), then extension, mixing and the finite-time estimator (eqs. 7-10,
+// mechanical/finite_time_drem.hpp).
+//
+// Holds: u zero-order (the inverter; the voltage reported at t_k is the one applied over
+// [t_k, t_{k+1}), so the step from t_{k-1} to t_k integrates u_{k-1}); i and C(theta)
+// first-order by default (SPEC 1.4). Each lag is stepped exactly for its hold
+// (signal/lag_chain.hpp). What is left is the O(h^2) error of the line between samples; a parabola
+// through three samples does not remove it for the current, whose slope jumps at every sample
+// (the inverter's voltage steps there), see docs/pmsm.md.
+//
+// Initial state: the motor at rest before the first sample (i = 0, u = 0, C(theta) constant, so
+// 1/(p+alpha)[C] starts at its steady state C(theta_0)/alpha). The regression is then exact from
+// the first sample when the current starts at zero; otherwise the transient L i(0) e^{-alpha t}
+// decays, which the automatic start waits out (15 time constants of the slowest filter).
+#pragma once
+
+#include <cmath>
+
+#include "drem/common.hpp"
+#include "drem/models/mechanical/finite_time_drem.hpp"
+#include "drem/models/pmsm/config.hpp"
+#include "drem/signal/elementwise_lag.hpp"
+#include "drem/signal/lag_chain.hpp"
+
+namespace dremlib::pmsm {
+
+template <Real S, int MaxAlphas = 4>
+class Stage1 {
+ public:
+  static constexpr int MaxRows = 2 * MaxAlphas;
+  using Config = Stage1Config<S, MaxAlphas>;
+  using Two = Vector<S, 2>;
+  using Vec3 = Vector<S, 3>;
+  using Rows = Matrix<S, Eigen::Dynamic, 3, MaxRows, 3>;
+  using Column = Vector<S, Eigen::Dynamic, MaxRows>;
+  using Stack = Matrix<S, Eigen::Dynamic, 4, MaxRows, 4>;  // [Phi | Psi]
+  using Lag = LagChain<S, 1, 2>;                           // 1/(p+alpha) on both axes
+
+  Stage1() = default;
+  /// The configuration is assumed valid (Config::validate() of the model checks it).
+  explicit Stage1(const Config& cfg) : cfg_(cfg), k_(cfg.alphas.size()) {
+    for (int a = 0; a < k_; ++a) {
+      const S alpha = cfg_.alphas[a];
+      u_[a] = Lag(alpha, cfg_.voltage_hold);
+      i_[a] = Lag(alpha, cfg_.current_hold);
+      c_[a] = Lag(alpha, cfg_.angle_hold);
+    }
+    const S pf = cfg_.post_filter;
+    post_ = ElementwiseLag<S, Eigen::Dynamic, 4, MaxRows, 4>(pf, pf, Hold::first_order, 2 * k_, 4);
+    drem_ = mechanical::FiniteTimeDrem<S, MaxRows>(cfg_.drem);
+    slowest_ = cfg_.alphas.smallest();
+    if (pf > S(0) && pf < slowest_) slowest_ = pf;
+    start_after_ = cfg_.drem.start_time(slowest_);
+    stack_.setZero(2 * k_, 4);
+    phi_.setZero(2 * k_, 3);
+    psi_.setZero(2 * k_);
+  }
+
+  void reset() { drem_.reset(); }
+
+  /// The first sample: current i, voltage u, C(theta); mu the data gate at this instant.
+  void first(const Two& i, const Two& u, const Two& c, S mu) {
+    for (int a = 0; a < k_; ++a) {
+      u_[a].reset(u);
+      i_[a].reset(i);
+      c_[a].reset(typename Lag::States(c.transpose() / cfg_.alphas[a]), c);
+    }
+    form(mu);
+    post_.reset(stack_);
+    split();
+    drem_.first(phi_, psi_);
+  }
+
+  /// One step of length h to the new sample. Returns false when the estimator refused the step.
+  bool step(const Two& i, const Two& u, const Two& c, S mu, S h) {
+    for (int a = 0; a < k_; ++a) {
+      u_[a].step(u, h);
+      i_[a].step(i, h);
+      c_[a].step(c, h);
+    }
+    form(mu);
+    if (cfg_.post_filter > S(0)) post_.step(stack_, h);
+    split();
+    return drem_.step(phi_, psi_, h);
+  }
+
+  const Vec3& theta() const { return drem_.theta(); }
+  const mechanical::FiniteTimeDrem<S, MaxRows>& drem() const { return drem_; }
+  /// The stacked (post-filtered) regression of the newest sample: psi = phi eta_1.
+  const Rows& phi() const { return phi_; }
+  const Column& psi() const { return psi_; }
+  /// Seconds after the first sample at which data enter (mu_1 > 0).
+  S start_after() const { return start_after_; }
+  /// The slowest pole of the bank and post-filter [rad/s].
+  S slowest_pole() const { return slowest_; }
+
+ private:
+  void form(S mu) {
+    for (int a = 0; a < k_; ++a) {
+      const S alpha = cfg_.alphas[a];
+      const Two xi = i_[a].state(1);
+      const Two xc = c_[a].state(1);
+      const Two iv = i_[a].state(0);
+      const Two cv = c_[a].state(0);
+      for (int ch = 0; ch < 2; ++ch) {
+        const int r = 2 * a + ch;
+        stack_(r, 0) = mu * xi(ch);                     // 1/(p+alpha)[i]
+        stack_(r, 1) = mu * (iv(ch) - alpha * xi(ch));  // p/(p+alpha)[i]
+        stack_(r, 2) = mu * (cv(ch) - alpha * xc(ch));  // p/(p+alpha)[C(theta)]
+        stack_(r, 3) = mu * u_[a].state(1)(ch);         // 1/(p+alpha)[u]
+      }
+    }
+  }
+  void split() {
+    const auto& src = cfg_.post_filter > S(0) ? post_.value() : stack_;
+    phi_ = src.leftCols(3);
+    psi_ = src.col(3);
+  }
+
+  Config cfg_;
+  int k_ = 0;
+  Lag u_[MaxAlphas], i_[MaxAlphas], c_[MaxAlphas];
+  ElementwiseLag<S, Eigen::Dynamic, 4, MaxRows, 4> post_;
+  mechanical::FiniteTimeDrem<S, MaxRows> drem_;
+  Stack stack_;
+  Rows phi_;
+  Column psi_;
+  S slowest_ = S(0);
+  S start_after_ = S(0);
+};
+
+}  // namespace dremlib::pmsm

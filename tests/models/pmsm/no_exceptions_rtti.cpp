@@ -1,0 +1,44 @@
+// Built with -fno-exceptions -fno-rtti: both models instantiated for float and double and run on
+// synthetic data; exit code 0 when the mechanical estimates are right and the PMSM ones finite.
+#include <cmath>
+#include <cstdio>
+
+#include "drem/models/mechanical/mechanical.hpp"
+#include "drem/models/pmsm/pmsm.hpp"
+
+template <typename S>
+int run() {
+  dremlib::mechanical::Estimator<S> mech{dremlib::mechanical::Config<S>{}};
+  dremlib::pmsm::Config<S> cfg;
+  cfg.pole_pairs = 4;
+  dremlib::pmsm::Estimator<S> pmsm(cfg);
+  dremlib::pmsm::Estimator<S> paper(dremlib::pmsm::Config<S>::paper());
+  const double j = 1e-4, f = 1e-3, tau = 0.02;
+  for (int k = 0; k <= 20000; ++k) {
+    const double t = k / 20e3;
+    const double th = 2 * (1 - std::cos(5 * t)) + 10 * t * t;
+    const double om = 10 * std::sin(5 * t) + 20 * t;
+    const double ac = 50 * std::cos(5 * t) + 20;
+    mech.update({t, S(th), S(j * ac + f * om + tau)});
+    const dremlib::pmsm::Sample<S> s{t,
+                                     S(th),
+                                     S(std::cos(4 * th)),
+                                     S(std::sin(4 * th)),
+                                     S(std::sin(30 * t)),
+                                     S(std::cos(30 * t))};
+    pmsm.update(s);
+    paper.update(s);
+  }
+  const auto& e = mech.estimate();
+  const double err = std::abs(double(e.j) / j - 1) + std::abs(double(e.f) / f - 1) +
+                     std::abs(double(e.tau_L) / tau - 1);
+  const bool finite =
+      std::isfinite(double(pmsm.estimate().R)) && std::isfinite(double(pmsm.estimate().j));
+  std::printf("%s: mechanical relative error %g, pmsm finite %d\n",
+              sizeof(S) == 4 ? "float" : "double", err, finite ? 1 : 0);
+  return (e.converged && err < 1e-3 && finite) ? 0 : 1;
+}
+
+int main() {
+  return run<float>() | run<double>();
+}

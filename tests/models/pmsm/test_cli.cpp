@@ -1,0 +1,177 @@
+// End to end: `drem estimate pmsm` on a log written by the simulator, its configuration errors and
+// bad rows, and `drem simulate pmsm`. The happy path must give exactly the library's numbers.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "drive_cases.hpp"
+#include "run_drem.hpp"
+
+namespace {
+
+using dremtest::read_file;
+using dremtest::run_drem;
+using dremtest::TempDir;
+
+// The second motor (1.2 Ohm, 4 pole pairs) at 20 kHz to 0.6 s, as a CSV log with full precision.
+std::string motor_log(const pmsm_test::Run& run, std::size_t rows = 0) {
+  std::string s = "t,theta,i_alpha,i_beta,u_alpha,u_beta\n";
+  char buf[256];
+  std::size_t n = 0;
+  for (const auto& r : run.rows) {
+    if (rows && n++ == rows) break;
+    std::snprintf(buf, sizeof buf, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", r.t, r.theta, r.i_alpha,
+                  r.i_beta, r.u_alpha, r.u_beta);
+    s += buf;
+  }
+  return s;
+}
+
+std::vector<double> last_row(const std::string& csv) {
+  std::istringstream in(csv);
+  std::string line, last;
+  while (std::getline(in, line)) {
+    if (!line.empty()) last = line;
+  }
+  std::vector<double> v;
+  std::istringstream fields(last);
+  std::string f;
+  while (std::getline(fields, f, ',')) v.push_back(std::strtod(f.c_str(), nullptr));
+  return v;
+}
+
+const pmsm_test::Run& log_run() {
+  return pmsm_test::motor_run(0, 20e3, 0.6);
+}
+
+TEST(PmsmCli, estimate_gives_the_library_estimates_and_the_documented_columns) {
+  TempDir dir;
+  const std::string log = dir.write("log.csv", motor_log(log_run()));
+  const auto r = run_drem({"estimate", "pmsm", "--input", log, "--set", "motor.pole_pairs=4",
+                           "--output", (dir / "est.csv").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string out = read_file(dir / "est.csv");
+  EXPECT_EQ(out.substr(0, out.find('\n')),
+            "t,R,L,lambda_m,j,f,tau_L,stage1_w,stage2_w,stage1_converged,stage2_converged");
+  const std::vector<double> v = last_row(out);
+  ASSERT_EQ(v.size(), 11u);
+
+  dremlib::pmsm::Estimator<double> est(pmsm_test::defaults<double>(4));
+  for (const auto& row : log_run().rows) est.update(pmsm_test::sample<double>(row));
+  const auto& e = est.estimate();
+  EXPECT_EQ(v[0], e.t);
+  EXPECT_EQ(v[1], e.R);
+  EXPECT_EQ(v[2], e.L);
+  EXPECT_EQ(v[3], e.lambda_m);
+  EXPECT_EQ(v[4], e.j);
+  EXPECT_EQ(v[5], e.f);
+  EXPECT_EQ(v[6], e.tau_L);
+  EXPECT_EQ(v[9], 1.0);
+  EXPECT_EQ(v[10], 1.0);
+  const auto err = pmsm_test::errors(e, log_run());
+  EXPECT_LT(err.stage1(), 1e-3);
+  EXPECT_LT(err.stage2(), 1e-3);
+}
+
+TEST(PmsmCli, the_paper_preset_from_a_config_file_switches_on_at_the_papers_times) {
+  TempDir dir;
+  const std::string log = dir.write("log.csv", motor_log(log_run(), 10000));
+  const std::string cfg = dir.write("pmsm.toml",
+                                    "preset = \"paper\"\n[motor]\npole_pairs = 4\n"
+                                    "[stage2]\nstart = 0.3\n");
+  const auto r = run_drem({"estimate", "pmsm", "--input", log, "--config", cfg, "--output",
+                           (dir / "est.csv").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::istringstream in(read_file(dir / "est.csv"));
+  std::string line;
+  std::getline(in, line);
+  double first1 = -1, first2 = -1;
+  while (std::getline(in, line)) {
+    std::vector<double> v;
+    std::istringstream fields(line);
+    std::string f;
+    while (std::getline(fields, f, ',')) v.push_back(std::strtod(f.c_str(), nullptr));
+    if (first1 < 0 && v[9] == 1.0) first1 = v[0];
+    if (first2 < 0 && v[10] == 1.0) first2 = v[0];
+  }
+  EXPECT_NEAR(first1, 0.2, 1e-3);  // mu_1 from 0.2 s, unnormalised gain 5: converged at once
+  EXPECT_NEAR(first2, 0.3, 1e-3);  // the start set in the file overrides the preset's 0.4 s
+}
+
+TEST(PmsmCli, configuration_errors_exit_2_and_name_the_key) {
+  TempDir dir;
+  const std::string log = dir.write("log.csv", motor_log(log_run(), 100));
+  const auto fails = [&](std::vector<std::string> sets, const std::string& expect) {
+    std::vector<std::string> args = {"estimate", "pmsm", "--input", log};
+    for (auto& s : sets) {
+      args.push_back("--set");
+      args.push_back(s);
+    }
+    const auto r = run_drem(args);
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find(expect), std::string::npos) << r.err;
+    EXPECT_EQ(r.out, "");
+  };
+  fails({}, "motor.pole_pairs");
+  fails({"motor.pole_pairs=2.5"}, "motor.pole_pairs");
+  fails({"motor.pole_pairs=0"}, "positive integer");
+  fails({"motor.pole_pairs=-4"}, "positive integer");
+  fails({"motor.pole_pairs=4", "stage1.gama=5"}, "stage1.gama");
+  fails({"motor.pole_pairs=4", "preset=papr"}, "preset");
+  fails({"motor.pole_pairs=4", "stage2.betas=[50, 50, 75]"}, "stage2.betas");
+  fails({"motor.pole_pairs=4", "stage1.alphas=[50]"}, "stage1.alphas");
+  fails({"motor.pole_pairs=4", "stage1.current_hold=linear"}, "stage1.current_hold");
+  fails({"motor.pole_pairs=4", "stage2.rho=0"}, "stage2.rho");
+  fails({"motor.pole_pairs=4", "stage2.prior=[1, 2]"}, "stage2.prior");
+}
+
+TEST(PmsmCli, a_missing_column_or_a_non_finite_row_is_a_data_error) {
+  TempDir dir;
+  std::string text = motor_log(log_run(), 2000);
+  const std::string no_column =
+      dir.write("no_column.csv", "t,theta,i_alpha,i_beta,u_alpha\n0,0,0,0,0\n1e-4,0,0,0,0\n");
+  auto r = run_drem({"estimate", "pmsm", "--input", no_column, "--set", "motor.pole_pairs=4"});
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("u_beta"), std::string::npos) << r.err;
+
+  // Row 1001 (line 1002) gets a NaN current.
+  std::size_t pos = 0;
+  for (int line = 0; line < 1001; ++line) pos = text.find('\n', pos) + 1;
+  const std::size_t comma = text.find(',', text.find(',', pos) + 1);
+  text.insert(comma + 1, "nan");
+  text.erase(comma + 4, text.find(',', comma + 4) - comma - 4);
+  const std::string bad = dir.write("bad.csv", text);
+  r = run_drem({"estimate", "pmsm", "--input", bad, "--set", "motor.pole_pairs=4"});
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find(":1002:"), std::string::npos) << r.err;
+  r = run_drem(
+      {"estimate", "pmsm", "--input", bad, "--set", "motor.pole_pairs=4", "--skip-bad-rows"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("skipped 1 bad row"), std::string::npos) << r.err;
+}
+
+TEST(PmsmCli, simulate_pmsm_writes_estimates_and_summary) {
+  TempDir dir;
+  const auto r = run_drem({"simulate", "pmsm", "--set", "duration=0.45", "--set", "every=100",
+                           "--set", "estimator.preset=default", "-o", (dir / "out").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string summary = read_file(dir / "out" / "summary.json");
+  for (const char* p : {"\"R\"", "\"L\"", "\"lambda_m\"", "\"j\"", "\"f\"", "\"tau_L\""}) {
+    EXPECT_NE(summary.find(p), std::string::npos) << p;
+  }
+  const std::string csv = read_file(dir / "out" / "estimates.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "t,omega,omega_ref,R_true,R,L_true,L,lambda_m_true,lambda_m,j_true,j,f_true,f,"
+            "tau_L_true,tau_L,eta1_error,eta2_error,stage1_w,stage2_w,stage1_converged,"
+            "stage2_converged");
+  const auto bad = run_drem(
+      {"simulate", "pmsm", "--set", "estimator.stage1.gama=1", "-o", (dir / "bad").string()});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("estimator.stage1.gama"), std::string::npos) << bad.err;
+}
+
+}  // namespace

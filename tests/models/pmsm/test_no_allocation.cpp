@@ -1,0 +1,78 @@
+// Both models allocate nothing after construction: operator new is counted over updates that
+// include a varying step length, rejected samples, the start of both stages and reset(), for
+// the defaults and the paper's settings, float and double.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "count_allocations.hpp"
+#include "drem/models/mechanical/mechanical.hpp"
+#include "drem/models/pmsm/pmsm.hpp"
+
+namespace {
+
+using dremlib::test::allocations_during;
+
+template <typename S>
+void pmsm_updates_do_not_allocate(const dremlib::pmsm::Config<S>& cfg) {
+  dremlib::pmsm::Estimator<S> est(cfg);
+  ASSERT_TRUE(est.valid());
+  const long count = allocations_during([&] {
+    double t = 0;
+    for (int k = 0; k < 60000; ++k) {
+      t += k % 997 == 0 ? 2e-5 : 1e-5;  // a varying step recomputes the discretisations
+      const double th = 15 * t + 0.1 * std::sin(50 * t);
+      const S e = S(5 * th);
+      dremlib::pmsm::Sample<S> s{t,
+                                 S(th),
+                                 S(0.8 * -std::sin(e)),
+                                 S(0.8 * std::cos(e)),
+                                 S(20 * -std::sin(e + 0.3)),
+                                 S(20 * std::cos(e + 0.3))};
+      est.update(s);
+      if (k == 100) {
+        s.i_alpha = std::numeric_limits<S>::quiet_NaN();
+        est.update(s);                         // rejected: not finite
+        est.update({t - 1.0, 0, 0, 0, 0, 0});  // rejected: time
+      }
+    }
+    est.reset();
+    est.update({0.0, 0, 0, 0, 0, 0});
+  });
+  EXPECT_EQ(count, 0);
+  EXPECT_GT(est.estimate().rejected, -1);
+}
+
+template <typename S>
+void mechanical_updates_do_not_allocate(const dremlib::mechanical::Config<S>& cfg) {
+  dremlib::mechanical::Estimator<S> est(cfg);
+  const long count = allocations_during([&] {
+    for (int k = 0; k < 60000; ++k) {
+      const double t = k * 5e-5;
+      est.update({t, S(std::fmod(10 * t + std::sin(3 * t), 6.283)), S(0.1 + std::cos(3 * t))});
+      if (k == 100) est.update({t, std::numeric_limits<S>::infinity(), S(0)});
+    }
+    est.reset();
+  });
+  EXPECT_EQ(count, 0);
+}
+
+TEST(PmsmNoAllocation, updates_allocate_nothing) {
+  dremlib::pmsm::Config<double> d;
+  d.pole_pairs = 5;
+  dremlib::pmsm::Config<float> f;
+  f.pole_pairs = 5;
+  pmsm_updates_do_not_allocate(d);
+  pmsm_updates_do_not_allocate(f);
+  pmsm_updates_do_not_allocate(dremlib::pmsm::Config<double>::paper());
+  pmsm_updates_do_not_allocate(dremlib::pmsm::Config<float>::paper());
+}
+
+TEST(MechanicalNoAllocation, updates_allocate_nothing) {
+  mechanical_updates_do_not_allocate(dremlib::mechanical::Config<double>{});
+  mechanical_updates_do_not_allocate(dremlib::mechanical::Config<float>{});
+  mechanical_updates_do_not_allocate(dremlib::mechanical::Config<double>::paper());
+}
+
+}  // namespace
