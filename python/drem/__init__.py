@@ -1,0 +1,19 @@
+"""drem: finite-time online parameter estimation by DREM, from numpy (docs/python.md).
+
+    import drem
+    res = drem.chirp.estimate(t, y, n=2.5)       # batch: whole arrays in C++, GIL released
+    est = drem.chirp.Estimator(n=2.5)            # streaming: est.update(t_k, y_k)
+
+One submodule per model of the C++ library, with the options and output columns of
+``drem estimate MODEL``; ``config=`` takes the same TOML file as the CLI.
+"""
+
+from . import _drem
+from . import chirp
+from . import batch
+
+if hasattr(_drem, "pmsm"):  # bound when its headers were there at build time
+    from . import pmsm
+
+__version__ = "0.1.0"
+__all__ = ["chirp", "batch"] + (["pmsm"] if hasattr(_drem, "pmsm") else [])

@@ -1,0 +1,160 @@
+"""Options of a model: keyword arguments and the CLI's TOML keys, one table per model.
+
+Every CLI config key ``section.name`` (``drem estimate MODEL --help``) is also a keyword argument
+``name`` (the last part of the dotted key; a model whose key names would clash lists its own
+keywords). Dotted keys are accepted too, through ``**{"estimator.gamma": 5.0}`` or a ``config``
+dict. Precedence, lowest first: defaults (the C++ Config's), ``config`` (a TOML file path or a
+dict, nested as in the file or flat with dotted keys), keyword arguments.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import tomllib
+from dataclasses import dataclass
+from typing import Any, Callable, Mapping
+
+
+@dataclass(frozen=True)
+class Option:
+    """One option: the keyword, the CLI's dotted key, and a converter that raises ValueError."""
+
+    keyword: str
+    dotted: str
+    convert: Callable[[str, Any], Any]
+    doc: str = ""
+
+
+def number(name: str, v: Any) -> float:
+    if isinstance(v, bool) or not isinstance(v, (int, float)) and not _is_numpy_number(v):
+        raise ValueError(f"{name}: must be a number, got {v!r}")
+    return float(v)
+
+
+def integer(name: str, v: Any) -> int:
+    if isinstance(v, bool):
+        raise ValueError(f"{name}: must be an integer, got {v!r}")
+    try:
+        i = int(v)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: must be an integer, got {v!r}") from None
+    if i != v:
+        raise ValueError(f"{name}: must be an integer, got {v!r}")
+    return i
+
+
+def boolean(name: str, v: Any) -> bool:
+    if not isinstance(v, bool) and type(v).__name__ != "bool_":
+        raise ValueError(f"{name}: must be true or false, got {v!r}")
+    return bool(v)
+
+
+def string(name: str, v: Any) -> str:
+    if not isinstance(v, str):
+        raise ValueError(f"{name}: must be a string, got {v!r}")
+    return v
+
+
+def numbers(count: int, scalar_ok: bool) -> Callable[[str, Any], list]:
+    """A list of `count` numbers; with scalar_ok one number means `count` equal ones."""
+
+    def convert(name: str, v: Any) -> list:
+        if scalar_ok and (isinstance(v, (int, float)) or _is_numpy_number(v)) and not isinstance(
+            v, bool
+        ):
+            return [number(name, v)] * count
+        try:
+            items = list(v)
+        except TypeError:
+            want = f"one number or {count}" if scalar_ok else f"{count} numbers"
+            raise ValueError(f"{name}: needs {want}, got {v!r}") from None
+        if len(items) != count:
+            want = f"one number or {count}" if scalar_ok else f"{count} numbers"
+            raise ValueError(f"{name}: needs {want}, got {len(items)} numbers")
+        return [number(name, x) for x in items]
+
+    return convert
+
+
+def optional(convert: Callable[[str, Any], Any]) -> Callable[[str, Any], Any]:
+    return lambda name, v: None if v is None else convert(name, v)
+
+
+def _is_numpy_number(v: Any) -> bool:
+    return type(v).__module__ == "numpy" and hasattr(v, "dtype") and v.dtype.kind in "iuf"
+
+
+def read_config(config: Any) -> dict[str, Any]:
+    """A TOML file path or a dict (nested or dotted) -> a flat dict of dotted keys."""
+    if config is None:
+        return {}
+    if isinstance(config, (str, os.PathLike)):
+        with open(config, "rb") as f:
+            try:
+                config = tomllib.load(f)
+            except tomllib.TOMLDecodeError as e:
+                raise ValueError(f"{os.fspath(config)}: {e}") from None
+    if not isinstance(config, Mapping):
+        raise TypeError(f"config must be a TOML file path or a dict, got {type(config).__name__}")
+    flat: dict[str, Any] = {}
+
+    def walk(prefix: str, table: Mapping) -> None:
+        for k, v in table.items():
+            key = f"{prefix}{k}"
+            if isinstance(v, Mapping):
+                walk(key + ".", v)
+            else:
+                flat[key] = v
+
+    walk("", config)
+    return flat
+
+
+class Options:
+    """The option table of one model."""
+
+    def __init__(self, model: str, options: list[Option], required: tuple[str, ...] = ()):
+        self.model = model
+        self.options = options
+        self.required = required
+        self.by_keyword = {o.keyword: o for o in options}
+        self.by_dotted = {o.dotted: o for o in options}
+
+    def resolve(self, config: Any, kwargs: Mapping[str, Any]) -> dict[str, Any]:
+        """Keyword -> converted value, for every option given. ValueError names a bad key."""
+        out: dict[str, Any] = {}
+        for dotted, v in read_config(config).items():
+            o = self.by_dotted.get(dotted)
+            if o is None:
+                raise ValueError(
+                    f"unknown {self.model} config key '{dotted}' (known: "
+                    + ", ".join(self.by_dotted)
+                    + ")"
+                )
+            out[o.keyword] = o.convert(o.dotted, v)
+        for k, v in kwargs.items():
+            o = self.by_keyword.get(k) or self.by_dotted.get(k)
+            if o is None:
+                raise ValueError(
+                    f"unknown keyword argument '{k}' for {self.model} (known: "
+                    + ", ".join(self.by_keyword)
+                    + ")"
+                )
+            out[o.keyword] = o.convert(o.keyword, v)
+        for k in self.required:
+            if out.get(k) is None:
+                raise ValueError(
+                    f"{k} ({self.by_keyword[k].dotted}) is required: pass {k}=... or a config"
+                )
+        return out
+
+    def doc(self) -> str:
+        return "\n".join(f"    {o.keyword:<12} {o.dotted:<24} {o.doc}" for o in self.options)
+
+
+def finite_number(name: str, v: Any) -> float:
+    x = number(name, v)
+    if not math.isfinite(x):
+        raise ValueError(f"{name}: must be finite, got {v!r}")
+    return x

@@ -1,0 +1,131 @@
+"""drem.pmsm: online identification of a surface PMSM (seed 002): R, L, lambda_m, j, f, tau_L.
+
+The C++ model ``dremlib::pmsm`` (include/drem/models/pmsm/, docs/pmsm.md), reached as
+``drem estimate pmsm`` reaches it: the same options, the same output columns, the same numbers.
+
+    res = drem.pmsm.estimate(t, theta, i, u, pole_pairs=4)   # i, u: shape (2, N) (alpha, beta)
+    res.R, res.L, res.lambda_m, res.j, res.f, res.tau_L, res.stage1_converged, res.to_dict()
+
+    est = drem.pmsm.Estimator(pole_pairs=4)                  # streaming
+    e = est.update(t_k, theta_k, i_alpha, i_beta, u_alpha, u_beta)
+
+theta is the mechanical angle [rad] (wrapped or not); u is the voltage applied from this sample
+to the next. Options: the CLI's keys (``drem estimate pmsm --help``) with the dots made
+underscores, except ``pole_pairs`` for ``motor.pole_pairs``: ``preset`` ("default" or "paper"),
+``pole_pairs`` (required), ``stage1_alphas``, ``stage1_gamma``, ``stage2_betas``,
+``stage2_start`` (a number [s] or "auto"), ... Dotted keys are accepted too
+(``**{"stage1.gamma": 100}``), and ``config=`` takes the CLI's TOML file. Output columns: t, R, L,
+lambda_m, j, f, tau_L, stage1_w, stage2_w, stage1_converged, stage2_converged (bool).
+"""
+
+from __future__ import annotations
+
+from collections import namedtuple
+from typing import Any
+
+from . import _drem
+from ._arrays import as_signal, as_signals, as_time
+from ._options import (Option, Options, boolean, finite_number, integer, numbers, string)
+from ._result import Result
+
+__all__ = ["estimate", "Estimator", "Estimate", "columns", "options"]
+
+columns: tuple[str, ...] = tuple(_drem.pmsm.columns)
+
+
+def _number_list(name: str, v: Any) -> list:
+    try:
+        items = list(v)
+    except TypeError:
+        raise ValueError(f"{name}: needs an array of numbers, got {v!r}") from None
+    return [finite_number(name, x) for x in items]
+
+
+def _start(name: str, v: Any):
+    if isinstance(v, str):
+        if v != "auto":
+            raise ValueError(f'{name}: expected a number [s] or "auto", got "{v}"')
+        return v
+    return finite_number(name, v)
+
+
+_DREM_KEYS = [
+    ("extension", string), ("forgetting", finite_number), ("equilibrated", boolean),
+    ("mu", finite_number), ("start", _start), ("settle_time_constants", finite_number),
+    ("gamma", finite_number), ("rho", finite_number), ("normalized", boolean),
+    ("peak_decay", finite_number), ("prior", numbers(3, False)),
+]
+
+
+def _table() -> list[Option]:
+    opts = [
+        Option("preset", "preset", string, '"default" or "paper"'),
+        Option("pole_pairs", "motor.pole_pairs", integer, "number of pole pairs (required)"),
+        Option("stage1_alphas", "stage1.alphas", _number_list),
+        Option("stage1_post_filter", "stage1.post_filter", finite_number),
+        Option("stage1_voltage_hold", "stage1.voltage_hold", string),
+        Option("stage1_current_hold", "stage1.current_hold", string),
+        Option("stage1_angle_hold", "stage1.angle_hold", string),
+        Option("stage2_betas", "stage2.betas", _number_list),
+        Option("stage2_theta_hold", "stage2.theta_hold", string),
+        Option("stage2_torque_hold", "stage2.torque_hold", string),
+        Option("stage2_torque", "stage2.torque", string),
+    ]
+    for stage in ("stage1", "stage2"):
+        opts += [Option(f"{stage}_{k}", f"{stage}.{k}", c) for k, c in _DREM_KEYS]
+    return opts
+
+
+options = Options("pmsm", _table(), required=("pole_pairs",))
+
+#: One sample's estimate (Estimator.update): the output columns as fields.
+Estimate = namedtuple("Estimate", columns)
+
+
+def _resolve(config: Any, pole_pairs: Any, kwargs: dict[str, Any]) -> dict[str, Any]:
+    if pole_pairs is not None:
+        kwargs = {"pole_pairs": pole_pairs, **kwargs}
+    return options.resolve(config, kwargs)
+
+
+class Estimator:
+    """Streaming estimator: ``Estimator(config=None, pole_pairs=..., **options)``.
+
+    ``update(t, theta, i_alpha, i_beta, u_alpha, u_beta)`` -> :data:`Estimate`; a rejected sample
+    (not finite, t not increasing) raises ValueError and leaves the state. ``run(t, theta, i, u)``
+    takes whole arrays in C++ and continues from the current state; ``reset()`` starts over.
+    """
+
+    def __init__(self, config: Any = None, *, pole_pairs: Any = None, **kwargs: Any):
+        self.options = _resolve(config, pole_pairs, kwargs)
+        dotted = {options.by_keyword[k].dotted: v for k, v in self.options.items()}
+        self._impl = _drem.pmsm.Estimator(dotted)
+
+    def update(self, t: float, theta: float, i_alpha: float, i_beta: float, u_alpha: float,
+               u_beta: float) -> Estimate:
+        return Estimate(*self._impl.update(float(t), float(theta), float(i_alpha), float(i_beta),
+                                           float(u_alpha), float(u_beta)))
+
+    def run(self, t: Any, theta: Any, i: Any, u: Any, *, every: int = 1) -> Result:
+        tt = as_time(t)
+        n = len(tt)
+        every = integer("every", every)
+        if every < 1:
+            raise ValueError(f"every: must be >= 1, got {every}")
+        arrays = self._impl.run(tt, as_signal(theta, n, "theta"), as_signals(i, 2, n, "i"),
+                                as_signals(u, 2, n, "u"), every)
+        return Result("pmsm", columns, arrays, self.options)
+
+    def reset(self) -> None:
+        self._impl.reset()
+
+
+def estimate(t: Any, theta: Any, i: Any, u: Any, pole_pairs: Any = None, *, config: Any = None,
+             every: int = 1, **kwargs: Any) -> Result:
+    """Estimates over whole arrays: ``estimate(t, theta, i, u, pole_pairs=4, **options)``.
+
+    t, theta: shape (N,); i, u: shape (2, N), rows alpha and beta (python-control: rows are
+    signals, columns are time). In C++ with the GIL released; ``every=k`` keeps rows 0, k, ...
+    ValueError for an unknown keyword (named), a bad shape, or a bad sample (row named).
+    """
+    return Estimator(config, pole_pairs=pole_pairs, **kwargs).run(t, theta, i, u, every=every)

@@ -1,0 +1,227 @@
+// drem.chirp's C++ side: dremlib::chirp::Estimator<double> (include/drem/models/chirp/), reached
+// the way `drem estimate chirp` reaches it (src/cli/models/chirp.cpp): the same Config, the same
+// output columns, the same rule that without t0 the first sample's t is t0.
+//
+//   _drem.chirp.Estimator(cfg: dict)   cfg keys: the Config field names (n, t0 or None, a,
+//                                      gamma [3], theta0 [3], omega_min, nodes, reanchor,
+//                                      decorrelate, clock "t"/"tau", settle_w)
+//     .update(t, y) -> tuple           one sample; the columns below
+//     .run(t, y, every) -> dict        whole arrays in C++, GIL released; rows 0, every, ...
+//     .reset()
+//   _drem.chirp.columns                t, A, omega0, phi, theta1, theta2, theta3, delta,
+//                                      settled, w, anchor (the CLI's output, after t)
+//
+// A rejected sample (t or y not finite, t before t0, t not increasing, t <= 0 as the first t
+// when there is no t0) raises ValueError and leaves the state as it was; run() names the row.
+#include <pybind11/stl.h>
+
+#include <array>
+#include <cmath>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bindings.hpp"
+#include "drem/models/chirp/estimator.hpp"
+
+namespace drempy {
+
+namespace {
+
+namespace chirp = dremlib::chirp;
+using Est = chirp::Estimator<double>;
+
+constexpr std::array<const char*, 11> columns = {
+    "t", "A", "omega0", "phi", "theta1", "theta2", "theta3", "delta", "settled", "w", "anchor"};
+
+Eigen::Vector3d vec3(const py::handle& h, const char* key) {
+  const auto v = h.cast<std::vector<double>>();
+  if (v.size() != 3) {
+    throw py::value_error(std::string(key) + ": needs three numbers, got " +
+                          std::to_string(v.size()));
+  }
+  return {v[0], v[1], v[2]};
+}
+
+class Stream {
+ public:
+  explicit Stream(const py::dict& d) {
+    for (const auto& item : d) {
+      const auto key = item.first.cast<std::string>();
+      const py::handle v = item.second;
+      if (key == "n") {
+        cfg_.n = v.cast<double>();
+      } else if (key == "t0") {
+        if (!v.is_none()) {
+          cfg_.t0 = v.cast<double>();
+          t0_given_ = true;
+        }
+      } else if (key == "a") {
+        cfg_.a = v.cast<double>();
+      } else if (key == "gamma") {
+        cfg_.gamma = vec3(v, "gamma");
+      } else if (key == "theta0") {
+        cfg_.theta0 = vec3(v, "theta0");
+      } else if (key == "omega_min") {
+        cfg_.omega_min = v.cast<double>();
+      } else if (key == "nodes") {
+        cfg_.nodes = v.cast<int>();
+      } else if (key == "reanchor") {
+        cfg_.reanchor = v.cast<double>();
+      } else if (key == "decorrelate") {
+        cfg_.decorrelate = v.cast<bool>();
+      } else if (key == "clock") {
+        const auto c = v.cast<std::string>();
+        if (c == "t") {
+          cfg_.clock = chirp::Clock::t;
+        } else if (c == "tau") {
+          cfg_.clock = chirp::Clock::tau;
+        } else {
+          throw py::value_error("clock: must be \"t\" or \"tau\", got \"" + c + "\"");
+        }
+      } else if (key == "settle_w") {
+        cfg_.settle_w = v.cast<double>();
+      } else {
+        throw py::value_error("unknown chirp option '" + key + "'");
+      }
+    }
+    raise_problems(cfg_.validate(), "chirp");  // with t0 = 1 when it comes from the data
+    reset();
+  }
+
+  void reset() {
+    est_.reset();
+    if (t0_given_) est_.emplace(cfg_);
+  }
+
+  py::tuple update(double t, double y) {
+    std::array<double, 11> row{};
+    if (const char* why = step(t, y, row)) throw py::value_error(reason(why, t, y));
+    py::tuple out(columns.size());
+    for (std::size_t j = 0; j < row.size(); ++j) {
+      out[j] = j == 8 ? py::object(py::bool_(row[j] != 0)) : py::object(py::float_(row[j]));
+    }
+    return out;
+  }
+
+  py::dict run(const Array& t, const Array& y, std::size_t every) {
+    if (t.ndim() != 1 || y.ndim() != 1 || t.shape(0) != y.shape(0)) {
+      throw py::value_error("t and y must be 1-D arrays of the same length");
+    }
+    if (every < 1) throw py::value_error("every must be >= 1");
+    const auto n = static_cast<std::size_t>(t.shape(0));
+    const std::size_t rows = decimated(n, every);
+    std::vector<Array> out;
+    std::array<double*, 11> ptr{};
+    for (std::size_t j = 0; j < columns.size(); ++j) {
+      out.emplace_back(static_cast<py::ssize_t>(rows));
+      ptr[j] = out.back().mutable_data();
+    }
+    py::array_t<bool> settled(static_cast<py::ssize_t>(rows));
+    const double* tp = t.data();
+    const double* yp = y.data();
+    const char* why = nullptr;
+    std::size_t bad = 0;
+    {
+      py::gil_scoped_release release;
+      std::array<double, 11> row{};
+      std::size_t k = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        why = step(tp[i], yp[i], row);
+        if (why) {
+          bad = i;
+          break;
+        }
+        if (i % every == 0) {
+          for (std::size_t j = 0; j < row.size(); ++j) ptr[j][k] = row[j];
+          ++k;
+        }
+      }
+    }
+    if (why) {
+      throw py::value_error("row " + std::to_string(bad) + ": " + reason(why, tp[bad], yp[bad]));
+    }
+    {
+      auto s = settled.mutable_unchecked<1>();
+      for (std::size_t k = 0; k < rows; ++k) s(static_cast<py::ssize_t>(k)) = ptr[8][k] != 0;
+    }
+    py::dict d;
+    for (std::size_t j = 0; j < columns.size(); ++j) {
+      d[columns[j]] = j == 8 ? py::object(settled) : py::object(out[j]);
+    }
+    return d;
+  }
+
+  double t0() const { return est_ ? est_->config().t0 : cfg_.t0; }
+  bool started() const { return est_ && est_->estimate().samples > 0; }
+
+ private:
+  // One sample into row; nullptr when taken, else why not (state unchanged). No GIL needed.
+  const char* step(double t, double y, std::array<double, 11>& row) {
+    if (!est_) {  // t0 = the first sample's t, as in the CLI
+      if (!std::isfinite(t) || !std::isfinite(y))
+        return chirp::to_string(chirp::Status::non_finite);
+      if (!(t > 0)) return "first";
+      chirp::Config<double> c = cfg_;
+      c.t0 = t;
+      est_.emplace(c);
+    }
+    const auto& e = est_->update({t, y});
+    if (e.status != chirp::Status::ok && e.status != chirp::Status::out_of_range) {
+      return chirp::to_string(e.status);
+    }
+    row = {static_cast<double>(e.t),
+           e.A,
+           e.omega0,
+           e.phi,
+           e.theta(0),
+           e.theta(1),
+           e.theta(2),
+           e.delta,
+           e.settled ? 1.0 : 0.0,
+           e.w,
+           static_cast<double>(e.anchor)};
+    return nullptr;
+  }
+
+  std::string reason(const char* why, double t, double y) const {
+    const std::string w(why);
+    if (w == "first") {
+      return "t = " + repr(t) +
+             " must be > 0 for the phase omega0 t^n (or set t0 and start the data there)";
+    }
+    if (w == chirp::to_string(chirp::Status::before_t0)) {
+      return "t = " + repr(t) + " is before t0 = " + repr(t0());
+    }
+    if (w == chirp::to_string(chirp::Status::time_not_increasing)) {
+      return "t = " + repr(t) + " is not greater than the previous t = " + repr(est_->estimate().t);
+    }
+    if (w == chirp::to_string(chirp::Status::non_finite)) {
+      return "t or y is not finite (t = " + repr(t) + ", y = " + repr(y) + ")";
+    }
+    return "sample rejected: " + w;
+  }
+
+  chirp::Config<double> cfg_;
+  bool t0_given_ = false;
+  std::optional<Est> est_;
+};
+
+}  // namespace
+
+void bind_chirp(py::module_& m) {
+  py::list cols;
+  for (const char* c : columns) cols.append(c);
+  m.attr("columns") = py::tuple(cols);
+  py::class_<Stream>(m, "Estimator", "dremlib::chirp::Estimator<double> (see drem.chirp)")
+      .def(py::init<const py::dict&>(), py::arg("config"))
+      .def("update", &Stream::update, py::arg("t"), py::arg("y"),
+           "One sample; returns the output columns as a tuple. ValueError if rejected.")
+      .def("run", &Stream::run, py::arg("t"), py::arg("y"), py::arg("every") = 1,
+           "Whole arrays, in C++ without the GIL; returns a dict of the output columns.")
+      .def("reset", &Stream::reset)
+      .def_property_readonly("t0", &Stream::t0)
+      .def_property_readonly("started", &Stream::started);
+}
+
+}  // namespace drempy

@@ -1,0 +1,97 @@
+"""drem.pmsm: batch and streaming agree with each other and with `drem estimate pmsm`."""
+
+import numpy as np
+import pytest
+
+import drem
+from conftest import read_csv, run_cli, write_csv
+
+pytestmark = pytest.mark.skipif(not hasattr(drem, "pmsm"), reason="drem built without pmsm")
+
+NP = 4
+
+
+def pmsm_record(n=6000, rate=20000.0, R=2.0, L=0.01, lam=0.1):
+    """A surface PMSM's currents and voltages along a given angle (u = R i + L i' + e)."""
+    t = np.arange(n) / rate
+    theta = 15 * t - 5 / 3 * np.cos(3 * t) + 5 / 3
+    w_e = NP * (15 + 5 * np.sin(3 * t))
+    c, s = np.cos(NP * theta), np.sin(NP * theta)
+    d, q = 0.5 * np.sin(50 * t), 1.0
+    i = np.vstack([d * c - q * s, d * s + q * c])
+    di = np.gradient(i, t, axis=1)
+    u = R * i + L * di + w_e * lam * np.vstack([-s, c])
+    return t, theta, i, u
+
+
+def test_batch_and_streaming_equal_cli_output_to_1e_12(tmp_path, drem_exe):
+    t, theta, i, u = pmsm_record()
+    write_csv(tmp_path / "in.csv", {"t": t, "theta": theta, "i_alpha": i[0], "i_beta": i[1],
+                                    "u_alpha": u[0], "u_beta": u[1]})
+    (tmp_path / "p.toml").write_text(
+        f"[motor]\npole_pairs = {NP}\n[stage1]\ngamma = 300.0\nalphas = [40.0, 90.0]\n"
+        '[stage2]\nstart = 0.05\nextension = "kreisselmeier"\n'
+    )
+    run_cli(drem_exe, "estimate", "pmsm", "--input", tmp_path / "in.csv", "--output",
+            tmp_path / "out.csv", "--config", tmp_path / "p.toml")
+    cli = read_csv(tmp_path / "out.csv")
+    res = drem.pmsm.estimate(t, theta, i, u, config=tmp_path / "p.toml")
+    assert list(cli) == list(res.columns)
+    for name in res.columns:
+        np.testing.assert_allclose(np.asarray(res[name], float), cli[name], rtol=1e-12,
+                                   atol=1e-12, err_msg=name)
+    est = drem.pmsm.Estimator(pole_pairs=NP, stage1_gamma=300.0, stage1_alphas=[40, 90],
+                              **{"stage2.start": 0.05})
+    for k in range(t.size):
+        e = est.update(t[k], theta[k], i[0, k], i[1, k], u[0, k], u[1, k])
+        if k % 503 == 0 or k == t.size - 1:
+            assert tuple(e) == tuple(res[c][k] for c in res.columns)
+
+
+def test_run_in_chunks_continues_the_state():
+    t, theta, i, u = pmsm_record(n=3000)
+    whole = drem.pmsm.estimate(t, theta, i, u, NP)
+    est = drem.pmsm.Estimator(pole_pairs=NP)
+    a = est.run(t[:1000], theta[:1000], i[:, :1000], u[:, :1000])
+    b = est.run(t[1000:], theta[1000:], i[:, 1000:], u[:, 1000:])
+    np.testing.assert_array_equal(np.concatenate([a.R, b.R]), whole.R)
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    ({"stage1_gama": 1.0}, "unknown keyword argument 'stage1_gama'"),
+    ({"gamma": 1.0}, "unknown keyword argument 'gamma'"),
+    ({"stage1_rho": 2.0}, "stage1.rho: must lie in"),
+    ({"stage2_start": "later"}, 'stage2_start: expected a number'),
+    ({"stage1_voltage_hold": "none"}, "stage1.voltage_hold: expected"),
+    ({"preset": "fast"}, "preset: expected"),
+])
+def test_bad_option_is_a_value_error_naming_the_key(kwargs, match):
+    t, theta, i, u = pmsm_record(n=10)
+    with pytest.raises(ValueError, match=match):
+        drem.pmsm.estimate(t, theta, i, u, pole_pairs=NP, **kwargs)
+
+
+def test_missing_pole_pairs_and_bad_shapes_and_nan():
+    t, theta, i, u = pmsm_record(n=50)
+    with pytest.raises(ValueError, match=r"pole_pairs \(motor.pole_pairs\) is required"):
+        drem.pmsm.estimate(t, theta, i, u)
+    with pytest.raises(ValueError, match=r"i: must have shape \(2, 50\).*got shape \(50, 2\)"):
+        drem.pmsm.estimate(t, theta, i.T, u, pole_pairs=NP)
+    with pytest.raises(ValueError, match=r"u: must have shape \(2, 50\)"):
+        drem.pmsm.estimate(t, theta, i, u[0], pole_pairs=NP)
+    bad = u.copy()
+    bad[1, 20] = np.nan
+    with pytest.raises(ValueError, match="row 20: .*t = 0.001"):
+        drem.pmsm.estimate(t, theta, i, bad, pole_pairs=NP)
+
+
+def test_example_script_runs(repo):
+    import os
+    import subprocess
+    import sys
+
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(p for p in sys.path if p))
+    p = subprocess.run([sys.executable, str(repo / "examples" / "python" / "pmsm_example.py")],
+                       capture_output=True, text=True, env=env, timeout=300)
+    assert p.returncode == 0, p.stderr
+    assert "stage 1 converged" in p.stdout and "R = 2.000 Ohm" in p.stdout
