@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """Prints the parameters of one or more summary.json files (written by `drem simulate`) as a
-table: scenario, parameter, true value, estimate, relative error, settled at."""
+table: run (the folder the summary is in), parameter, true value, estimate, relative error,
+settled at."""
 import json
+import os
 import sys
 
 
@@ -15,10 +17,11 @@ def main(paths):
         with open(path) as f:
             summary = json.load(f)
         for name, p in summary["parameters"].items():
-            rows.append((summary["scenario"], name, fmt(p.get("true"), ".6g"),
+            run = os.path.basename(os.path.dirname(os.path.abspath(path))) or summary["scenario"]
+            rows.append((run, name, fmt(p.get("true"), ".6g"),
                          fmt(p.get("estimate"), ".6g"), fmt(p.get("rel_error"), ".2e"),
                          fmt(p.get("settled_at"), ".3f")))
-    head = ("scenario", "parameter", "true", "estimate", "rel. error", "settled at [s]")
+    head = ("run", "parameter", "true", "estimate", "rel. error", "settled at [s]")
     widths = [max(len(r[i]) for r in rows + [head]) for i in range(len(head))]
     line = "  ".join(h.ljust(w) for h, w in zip(head, widths))
     print(line)
