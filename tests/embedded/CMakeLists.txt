@@ -9,7 +9,7 @@ if(NOT DREM_ARM_GXX OR NOT DREM_QEMU_ARM)
 endif()
 
 add_executable(drem_embedded_record record_samples.cpp)
-target_link_libraries(drem_embedded_record PRIVATE drem_warnings)
+target_link_libraries(drem_embedded_record PRIVATE drem::sim drem_warnings)
 
 set(samples_inc ${CMAKE_CURRENT_BINARY_DIR}/host_samples.inc)
 add_custom_command(OUTPUT ${samples_inc} COMMAND drem_embedded_record ${samples_inc}

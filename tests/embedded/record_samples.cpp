@@ -1,7 +1,10 @@
-// Writes the recorded samples the embedded program runs on, as a C++ include (float literals
-// in exponent form, so that host and target read the very same floats).
-#include <cmath>
+// Writes the recorded samples the embedded program runs on, as a C++ include (float literals in
+// exponent form, so that host and target read the very same floats): the paper's PMSM drive
+// (SPEC 4.4) at 20 kHz, as a drive's firmware would sample it, with the paper's measurement
+// noise, for 0.7 s.
 #include <cstdio>
+
+#include "drem/sim/pmsm_drive.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 2) {
@@ -13,15 +16,18 @@ int main(int argc, char** argv) {
     std::perror(argv[1]);
     return 2;
   }
-  const int n = 4000;
-  const double h = 1e-3;
-  std::fprintf(f, "constexpr int count = %d;\nconstexpr float h = %.9ef;\n", n, h);
-  std::fprintf(f, "const float data[][4] = {\n");
+  dremlib::sim::DriveConfig cfg = dremlib::sim::DriveConfig::paper();
+  cfg.control_rate = 20e3;
+  dremlib::sim::PmsmDrive drive(cfg);
+  const int n = 14000;
+  std::fprintf(f, "constexpr int count = %d;\nconstexpr double rate = %.17g;\n", n,
+               cfg.control_rate);
+  std::fprintf(f, "// theta, i_alpha, i_beta, u_alpha, u_beta at t = k / rate\n");
+  std::fprintf(f, "const float data[][5] = {\n");
   for (int k = 0; k < n; ++k) {
-    const double t = k * h;
-    const double p0 = std::sin(t), p1 = std::cos(2 * t), p2 = 1.0;
-    const double y = p0 + 2 * p1 + 3 * p2;
-    std::fprintf(f, "{%.9ef, %.9ef, %.9ef, %.9ef},\n", p0, p1, p2, y);
+    const auto s = drive.step();
+    std::fprintf(f, "{%.9ef, %.9ef, %.9ef, %.9ef, %.9ef},\n", s.theta, s.i_alpha, s.i_beta,
+                 s.u_alpha, s.u_beta);
   }
   std::fprintf(f, "};\n");
   return std::fclose(f) == 0 ? 0 : 1;

@@ -66,8 +66,8 @@ class Kreisselmeier {
  private:
   template <typename DerivedPhi, typename DerivedY>
   void form(const Eigen::MatrixBase<DerivedPhi>& phi, const Eigen::MatrixBase<DerivedY>& y) {
-    products_.leftCols(q_).noalias() = phi.transpose() * phi;
-    products_.col(q_).noalias() = phi.transpose() * y;
+    products_.leftCols(q_).noalias() = phi.transpose().lazyProduct(phi);
+    products_.col(q_).noalias() = phi.transpose().lazyProduct(y);
   }
   void split() {
     out_.m = lag_.value().leftCols(q_);

@@ -28,8 +28,8 @@ auto normal_equations(const Eigen::MatrixBase<DerivedPhi>& phi,
   constexpr int MaxQ = DerivedPhi::MaxColsAtCompileTime;
   SquareRegression<S, Q, MaxQ> out;
   const S mu2 = mu * mu;
-  out.m.noalias() = mu2 * (phi.transpose() * phi);
-  out.n.noalias() = mu2 * (phi.transpose() * y);
+  out.m.noalias() = mu2 * phi.transpose().lazyProduct(phi);
+  out.n.noalias() = mu2 * phi.transpose().lazyProduct(y);
   return out;
 }
 

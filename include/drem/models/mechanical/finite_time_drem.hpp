@@ -185,8 +185,8 @@ class FiniteTimeDrem {
  private:
   template <typename DP, typename DY>
   void form(const Eigen::MatrixBase<DP>& phi, const Eigen::MatrixBase<DY>& y) {
-    m_.noalias() = phi.transpose() * phi;
-    n_.noalias() = phi.transpose() * y;
+    m_.noalias() = phi.transpose().lazyProduct(phi);
+    n_.noalias() = phi.transpose().lazyProduct(y);
   }
   void mix_now() {
     if (!equilibrated_) {

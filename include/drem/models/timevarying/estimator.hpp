@@ -148,8 +148,8 @@ class Estimator {
       m_ = bank_.phi().topLeftCorner(u_, u_);
       n_ = bank_.y().head(u_);
     } else {
-      m_.noalias() = bank_.phi().transpose() * bank_.phi();
-      n_.noalias() = bank_.phi().transpose() * bank_.y();
+      m_.noalias() = bank_.phi().transpose().lazyProduct(bank_.phi());
+      n_.noalias() = bank_.phi().transpose().lazyProduct(bank_.y());
     }
     const auto mixed = mix(m_, n_);
     S delta = mixed.delta;
