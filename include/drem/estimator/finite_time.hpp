@@ -23,6 +23,7 @@
 #include "drem/common.hpp"
 #include "drem/estimator/exact_step.hpp"
 #include "drem/estimator/generator.hpp"
+#include "drem/signal/compensated.hpp"
 
 namespace dremlib {
 
@@ -82,6 +83,7 @@ class FiniteTime {
     const Eigen::Index q = cfg_.generator.dim();
     meter_ = ExcitationMeter<S>(cfg_.scaling);
     xi_.setZero(q);
+    xi_lo_.setZero(q);
     w_.setOnes(q);
     one_minus_w_.setZero(q);
     prior_ = cfg_.theta0;
@@ -100,8 +102,9 @@ class FiniteTime {
         h_ = h;
         cfg_.generator.transition(h, e_);
       }
-      tmp_.noalias() = e_ * xi_;
-      xi_ = tmp_;
+      tmp_ = xi_ + xi_lo_;  // the compensated sum enters the generator whole
+      xi_.noalias() = e_ * tmp_;
+      xi_lo_.setZero();
       tmp_.noalias() = e_ * prior_;
       prior_ = tmp_;
     }
@@ -109,7 +112,9 @@ class FiniteTime {
     for (Eigen::Index i = 0; i < xi_.size(); ++i) {
       if (i == 0 || cfg_.gamma(i) != cfg_.gamma(i - 1))
         st = exact_step(cfg_.gamma(i), delta, scale, h);
-      xi_(i) = st.c * xi_(i) + st.b * z(i);
+      // xi <- c xi + b Z as the increment b Z - (1 - c) xi added with TwoSum into xi + xi_lo:
+      // a slow gain (k h ~ 1e-3) would otherwise stall xi within eps / (k h) of its value.
+      compensated_add(xi_(i), xi_lo_(i), st.b * z(i) - st.one_minus_c * xi_(i));
       // 1 - w is carried by the same recursion as xi / theta, m <- c m + (1 - c) with 1 - c
       // accurate, so that xi / (1 - w) stays exact in float even when each step moves w by
       // less than its rounding (1 - w formed from the product of rounded c's does not).
@@ -157,7 +162,7 @@ class FiniteTime {
   ExcitationMeter<S> meter_;
   S h_ = S(-1);
   Square e_;
-  Vec xi_, w_, one_minus_w_, prior_, theta_, tmp_;
+  Vec xi_, xi_lo_, w_, one_minus_w_, prior_, theta_, tmp_;
 };
 
 }  // namespace dremlib

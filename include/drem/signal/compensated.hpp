@@ -12,6 +12,17 @@
 
 namespace dremlib {
 
+/// hi + lo <- hi + lo + inc for one scalar pair (TwoSum, then renormalised).
+template <typename S>
+inline void compensated_add(S& hi, S& lo, S inc) {
+  const S sum = hi + inc;
+  const S bv = sum - hi;
+  const S err = ((hi - (sum - bv)) + (inc - bv)) + lo;
+  const S h = sum + err;
+  lo = err - (h - sum);
+  hi = h;
+}
+
 template <typename M>
 class Compensated {
  public:
@@ -33,13 +44,7 @@ class Compensated {
   void add(const Eigen::MatrixBase<D>& inc) {
     for (Eigen::Index c = 0; c < hi_.cols(); ++c) {
       for (Eigen::Index r = 0; r < hi_.rows(); ++r) {
-        const Scalar a = hi_(r, c), b = inc(r, c);
-        const Scalar sum = a + b;
-        const Scalar bv = sum - a;
-        const Scalar err = ((a - (sum - bv)) + (b - bv)) + lo_(r, c);
-        const Scalar hi = sum + err;
-        lo_(r, c) = err - (hi - sum);
-        hi_(r, c) = hi;
+        compensated_add(hi_(r, c), lo_(r, c), Scalar(inc(r, c)));
       }
     }
   }
