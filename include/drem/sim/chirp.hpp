@@ -55,30 +55,4 @@ struct PowerLawChirp {
   }
 };
 
-/// Reproducible white Gaussian noise N(0, sd^2).
-class GaussianNoise {
- public:
-  explicit GaussianNoise(std::uint64_t seed = 1) : uniform_(seed) {}
-
-  double operator()(double sd) {
-    if (has_spare_) {
-      has_spare_ = false;
-      return sd * spare_;
-    }
-    // Box-Muller: u1 in (0, 1], u2 in [0, 1).
-    const double u1 = 1.0 - uniform_.unit();
-    const double u2 = uniform_.unit();
-    const double r = std::sqrt(-2.0 * std::log(u1));
-    const double a = 2.0 * std::numbers::pi * u2;
-    spare_ = r * std::sin(a);
-    has_spare_ = true;
-    return sd * r * std::cos(a);
-  }
-
- private:
-  UniformNoise uniform_;
-  double spare_ = 0.0;
-  bool has_spare_ = false;
-};
-
 }  // namespace dremlib::sim

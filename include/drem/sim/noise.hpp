@@ -6,9 +6,14 @@
 // engine output. Hence a seed gives the same noise on every platform and standard library.
 //
 // Units: those of the amplitude a. Mean 0, variance a^2 / 3.
+//
+// GaussianNoise draws N(0, sd^2) by Box-Muller on UniformNoise's 53-bit samples (so it too is the
+// same on every platform), two values per pair of uniform draws.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <random>
 
 namespace dremlib::sim {
@@ -28,6 +33,30 @@ class UniformNoise {
 
  private:
   std::mt19937_64 engine_;
+};
+
+class GaussianNoise {
+ public:
+  explicit GaussianNoise(std::uint64_t seed = 1) : uniform_(seed) {}
+
+  /// A sample of N(0, sd^2).
+  double operator()(double sd) {
+    if (has_spare_) {
+      has_spare_ = false;
+      return sd * spare_;
+    }
+    // 1 - unit() lies in (0, 1], so the logarithm is finite.
+    const double r = std::sqrt(-2.0 * std::log(1.0 - uniform_.unit()));
+    const double a = 2.0 * std::numbers::pi * uniform_.unit();
+    spare_ = r * std::sin(a);
+    has_spare_ = true;
+    return sd * r * std::cos(a);
+  }
+
+ private:
+  UniformNoise uniform_;
+  double spare_ = 0.0;
+  bool has_spare_ = false;
 };
 
 }  // namespace dremlib::sim

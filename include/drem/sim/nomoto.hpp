@@ -101,31 +101,6 @@ class NomotoPlant {
   NomotoParams p_;
 };
 
-/// Reproducible white Gaussian noise N(0, sigma^2): Box-Muller on UniformNoise's 53-bit uniform
-/// samples, so a seed gives the same sequence on every platform and standard library.
-class GaussianNoise {
- public:
-  explicit GaussianNoise(std::uint64_t seed = 1) : uniform_(seed) {}
-
-  double operator()(double sigma) {
-    if (spare_valid_) {
-      spare_valid_ = false;
-      return sigma * spare_;
-    }
-    // 1 - unit() lies in (0, 1], so the logarithm is finite.
-    const double r = std::sqrt(-2.0 * std::log(1.0 - uniform_.unit()));
-    const double phi = 6.283185307179586 * uniform_.unit();
-    spare_ = r * std::sin(phi);
-    spare_valid_ = true;
-    return sigma * r * std::cos(phi);
-  }
-
- private:
-  UniformNoise uniform_;
-  double spare_ = 0.0;
-  bool spare_valid_ = false;
-};
-
 /// What simulate_nomoto() runs.
 struct NomotoRun {
   NomotoParams plant{};
