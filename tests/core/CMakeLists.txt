@@ -4,7 +4,8 @@ drem_add_test(drem_core_tests
   test_generator.cpp
   test_scalar_estimators.cpp
   test_kreisselmeier.cpp
-  test_properties.cpp)
+  test_properties.cpp
+  test_step_clock.cpp)
 
 # The real-time discipline: no heap allocation in any update() (operator new is counted).
 drem_add_test(drem_no_allocation_tests test_no_allocation.cpp)

@@ -60,6 +60,7 @@
 #include "drem/models/chirp/regressor.hpp"
 #include "drem/regression/mixing.hpp"
 #include "drem/signal/elementwise_lag.hpp"
+#include "drem/signal/step_clock.hpp"
 
 namespace dremlib::chirp {
 
@@ -142,6 +143,7 @@ class Estimator {
 
   void reset() {
     reg_.reset();
+    clock_.reset();
     ext_.reset(Augmented::Zero());
     gcfg_.theta0 = cfg_.theta0;
     grad_ = Gradient<S, 3>(gcfg_);
@@ -163,7 +165,9 @@ class Estimator {
     if (s.t < Time(cfg_.t0)) return reject(Status::before_t0);
     if (started_ && !(s.t > reg_.t())) return reject(Status::time_not_increasing);
 
-    const Time h_t = started_ ? s.t - reg_.t() : Time(0);
+    // The step in t with the stamps' rounding taken out (signal/step_clock.hpp); in tau the steps
+    // differ anyway.
+    const S h_t = started_ && cfg_.clock == Clock::t ? clock_.step(reg_.t(), s.t) : S(0);
     reg_.push(s.t, s.y);
     products(t_ * reg_.mu(), s.y);
     est_.t = s.t;
@@ -176,7 +180,7 @@ class Estimator {
       recover();
       return est_;
     }
-    const S h = S(cfg_.clock == Clock::t ? h_t : reg_.last_gap());
+    const S h = cfg_.clock == Clock::t ? h_t : S(reg_.last_gap());
     ext_.step(products_, h);
     const Mat3 psi = ext_.value().template leftCols<3>();
     const Vec3 nvec = ext_.value().col(3);
@@ -294,6 +298,7 @@ class Estimator {
   Config cfg_;
   Problems problems_;
   Regressor<S, Time> reg_;
+  StepClock<S, Time> clock_;
   ElementwiseLag<S, 3, 4> ext_;
   typename Gradient<S, 3>::Config gcfg_;
   Gradient<S, 3> grad_;

@@ -27,9 +27,9 @@
 // the absolute angle: no cancellation of large numbers in p^2/(p+beta)^2 = v - 2 beta x_1 +
 // beta^2 x_2, whatever the angle has grown to, which keeps float accurate on long runs.
 //
-// Timing: t is double (a float clock loses the step length within seconds); h = t_k - t_{k-1} is
-// taken equal to the previous step when within 64 machine epsilons of it, so jitter in the last
-// bits of a time stamp does not recompute the exponentials (a shift of 64 eps h in time).
+// Timing: t is double (a float clock loses the step length within seconds); h = t_k - t_{k-1} with
+// the rounding of the stamps taken out (signal/step_clock.hpp), so uniform sampling computes the
+// filters' exponentials a handful of times per run instead of at every sample.
 //
 // Sample {t, theta, torque}; a sample with a non-finite value or a t not after the previous one is
 // rejected (reported in Estimate::status, counted in Estimate::rejected) and the state is kept.
@@ -45,6 +45,7 @@
 #include "drem/models/mechanical/finite_time_drem.hpp"
 #include "drem/models/mechanical/sample_status.hpp"
 #include "drem/signal/lag_chain.hpp"
+#include "drem/signal/step_clock.hpp"
 
 namespace dremlib::mechanical {
 
@@ -98,7 +99,7 @@ class Estimator {
     started_ = false;
     deferred_ = false;
     origin_ = 0.0;
-    h_ = S(-1);
+    clock_.reset();
     est_ = Estimate<S>{};
     if (!problems_.ok()) {
       est_.status = SampleStatus::invalid_config;
@@ -132,7 +133,7 @@ class Estimator {
     }
     const double dt = s.t - t_prev_;
     if (!(dt > 0.0)) return reject(SampleStatus::rejected_time);
-    const S h = step_length(dt);
+    const S h = clock_.step(t_prev_, s.t);
 
     // The chain is relative to theta_{k-1}: its input goes from 0 to the increment.
     const S d = angle_.next(s.theta);
@@ -182,13 +183,6 @@ class Estimator {
     return est_;
   }
 
-  S step_length(double dt) {
-    S h = static_cast<S>(dt);
-    if (h_ > S(0) && std::abs(h - h_) <= S(64) * std::numeric_limits<S>::epsilon() * h_) return h_;
-    h_ = h;
-    return h;
-  }
-
   // Subtracts the constant c from every chain's angle channel: the steady state of a constant c is
   // (c / beta, c / beta^2), so the outputs p/(p+beta)^2 and p^2/(p+beta)^2 do not change.
   void rereference(S c) {
@@ -233,7 +227,7 @@ class Estimator {
   Column psi_;
   Estimate<S> est_;
   S start_after_ = S(0);
-  S h_ = S(-1);
+  StepClock<S> clock_;
   double t_prev_ = 0.0;
   double origin_ = 0.0;
   bool started_ = false;

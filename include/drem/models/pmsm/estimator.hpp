@@ -31,6 +31,7 @@
 #include "drem/models/mechanical/sample_status.hpp"
 #include "drem/models/pmsm/config.hpp"
 #include "drem/models/pmsm/stage1.hpp"
+#include "drem/signal/step_clock.hpp"
 
 namespace dremlib::pmsm {
 
@@ -96,6 +97,7 @@ class Estimator {
   void reset() {
     if (!problems_.ok()) return;
     started_ = false;
+    clock_.reset();
     stage1_converged_at_ = std::numeric_limits<double>::quiet_NaN();
     stage1_.reset();
     stage2_.reset();
@@ -128,7 +130,7 @@ class Estimator {
       stage1_.first(i, u, c, mu1(s.t));
       status = SampleStatus::first;
     } else {
-      stage1_.step(i, u, c, mu1(s.t), step_length(s.t - t_prev_));
+      stage1_.step(i, u, c, mu1(s.t), clock_.step(t_prev_, s.t));
     }
     t_prev_ = s.t;
     if (!per_unit() && std::isnan(stage1_converged_at_) && stage1_.drem().converged()) {
@@ -152,15 +154,6 @@ class Estimator {
 
   S mu1(double t) const {
     return t - t_first_ >= double(stage1_.start_after()) ? cfg_.stage1.drem.mu : S(0);
-  }
-
-  // The same rule as the mechanical model (mechanical/estimator.hpp): h equal to the previous
-  // step within 64 machine epsilons is taken as equal.
-  S step_length(double dt) {
-    S h = static_cast<S>(dt);
-    if (h_ > S(0) && std::abs(h - h_) <= S(64) * std::numeric_limits<S>::epsilon() * h_) return h_;
-    h_ = h;
-    return h;
   }
 
   // Stage 2's torque signal at this sample (i^T J x = -i_alpha x_beta + i_beta x_alpha).
@@ -208,7 +201,7 @@ class Estimator {
   Stage1<S, MaxAlphas> stage1_;
   Mechanical stage2_;
   Estimate<S> est_;
-  S h_ = S(-1);
+  StepClock<S> clock_;  // the same steps as stage 2's (mechanical/estimator.hpp)
   double t_first_ = 0.0;
   double t_prev_ = 0.0;
   double stage1_converged_at_ = 0.0;

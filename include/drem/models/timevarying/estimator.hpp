@@ -40,6 +40,7 @@
 #include "drem/models/timevarying/config.hpp"
 #include "drem/models/timevarying/filter_bank.hpp"
 #include "drem/regression/mixing.hpp"
+#include "drem/signal/step_clock.hpp"
 
 namespace dremlib::timevarying {
 
@@ -115,6 +116,7 @@ class Estimator {
   /// Forgets every sample: the next one starts the filters and the estimator afresh.
   void reset() {
     started_ = false;
+    clock_.reset();
     if (!problems_.ok()) return;
     core_.reset();
     m_.setZero();
@@ -139,8 +141,8 @@ class Estimator {
       est_.accepted = true;
       return est_;
     }
-    const S h = s.t - t_;
-    if (!(h > S(0)) || !std::isfinite(h)) return est_;
+    if (!(s.t - t_ > S(0)) || !std::isfinite(s.t - t_)) return est_;
+    const S h = clock_.step(t_, s.t);  // the stamps' rounding taken out (signal/step_clock.hpp)
     bank_.step(s.y, s.f, h);
     if (extend_) {
       extend(h);
@@ -282,6 +284,7 @@ class Estimator {
   S energy_scale_ = S(0), energy_sum_ = S(0);
   Estimate<S> est_;
   S t_ = S(0);
+  StepClock<S, S> clock_;
   bool started_ = false;
 };
 
