@@ -3,6 +3,8 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(muparser REQUIRED)
 find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET GLOBAL matio)  # MATLAB .mat input (libmatio-dev)
 
 # The framework (config, CSV streams, the estimate and simulate pipelines), without adapters:
 # the drem command and the unit tests under tests/cli both link it.
@@ -12,6 +14,7 @@ add_library(drem_cli_core STATIC
   csv.cpp
   estimate.cpp
   help.cpp
+  mat_input.cpp
   paths.cpp
   progress.cpp
   signals.cpp
@@ -19,7 +22,7 @@ add_library(drem_cli_core STATIC
   simulate.cpp)
 target_include_directories(drem_cli_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(drem_cli_core PUBLIC drem::drem tomlplusplus::tomlplusplus Threads::Threads
-  PRIVATE drem_warnings)
+  PRIVATE drem_warnings PkgConfig::MATIO)
 target_compile_definitions(drem_cli_core PRIVATE
   DREM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   DREM_INSTALL_DATADIR="${CMAKE_INSTALL_DATADIR}")
@@ -30,7 +33,7 @@ file(GLOB drem_cli_adapters CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/*.cpp)
 
 # The command: target drem, file build/<preset>/drem (the library target is drem_core).
-add_executable(drem main.cpp registry.cpp ${drem_cli_adapters})
+add_executable(drem main.cpp registry.cpp compare.cpp compare_records.cpp ${drem_cli_adapters})
 target_link_libraries(drem PRIVATE drem_cli_core drem::drem drem_warnings CLI11::CLI11
   tomlplusplus::tomlplusplus muparser::muparser)
 if(TARGET drem::sim)

@@ -7,6 +7,7 @@ DREM_CLI_MODEL(echo)
 DREM_CLI_MODEL(pmsm)
 DREM_CLI_MODEL(chirp)
 DREM_CLI_MODEL(timevarying)
+DREM_CLI_MODEL(mechanical)
 
 DREM_CLI_SCENARIO(selftest)
 DREM_CLI_SCENARIO(pmsm)

@@ -6,6 +6,7 @@
 #include "background_writer.hpp"
 #include "csv.hpp"
 #include "errors.hpp"
+#include "mat_input.hpp"
 #include "progress.hpp"
 #include "signals.hpp"
 #include "text.hpp"
@@ -26,24 +27,13 @@ toml::table build_config(const std::optional<std::string>& file,
   return root;
 }
 
-int run_estimate(const ModelAdapter& adapter, const EstimateOptions& options) {
-  // 1. Config and model: every usage error before any data is read.
-  ConfigReader config(build_config(options.config_file, options.sets));
-  config.add_hints(adapter.keys);
-  std::unique_ptr<Model> model = adapter.make(config);
-  config.finish();
-  if (options.every == 0) throw UsageError("--every must be at least 1");
+namespace {
 
-  std::vector<std::string> in_columns{"t"};
-  for (auto& c : model->inputs()) in_columns.push_back(std::move(c));
-  std::vector<std::string> out_columns{"t"};
-  for (auto& c : model->outputs()) out_columns.push_back(std::move(c));
-
-  // 2. Open both ends (input first: a bad input path must not truncate the output file).
-  CsvReader reader(options.input);
-  CsvWriter writer(options.output);
-  install_stop_handlers();
-
+// Steps 3 and 4 of run_estimate on an opened input (CsvReader or MatReader).
+template <class Reader>
+int stream(Reader& reader, CsvWriter& writer, Model* model,
+           const std::vector<std::string>& in_columns, const std::vector<std::string>& out_columns,
+           const EstimateOptions& options) {
   // 3. Header.
   reader.read_header();
   reader.select(in_columns);
@@ -84,9 +74,9 @@ int run_estimate(const ModelAdapter& adapter, const EstimateOptions& options) {
   };
 
   for (;;) {
-    const CsvReader::Row r = reader.next(in);
-    if (r == CsvReader::Row::end) break;
-    if (r == CsvReader::Row::bad) {
+    const auto r = reader.next(in);
+    if (r == Reader::Row::end) break;
+    if (r == Reader::Row::bad) {
       bad_row(reader.error());
       continue;
     }
@@ -129,6 +119,50 @@ int run_estimate(const ModelAdapter& adapter, const EstimateOptions& options) {
                  reader.name().c_str());
   }
   return exit_ok;
+}
+
+// The MAT input's options: the command line's, else the config's input.mat_variable and
+// input.mat_columns (read, so not unknown keys, for every model).
+MatOptions mat_options(ConfigReader& config, const EstimateOptions& options) {
+  MatOptions m;
+  m.variable =
+      options.mat_variable ? options.mat_variable : config.find<std::string>("input.mat_variable");
+  const auto columns = config.find<std::vector<std::string>>("input.mat_columns");
+  m.columns = !options.mat_columns.empty() ? options.mat_columns
+                                           : columns.value_or(std::vector<std::string>{});
+  return m;
+}
+
+}  // namespace
+
+int run_estimate(const ModelAdapter& adapter, const EstimateOptions& options) {
+  // 1. Config and model: every usage error before any data is read.
+  ConfigReader config(build_config(options.config_file, options.sets));
+  config.add_hints(adapter.keys);
+  const MatOptions mat = mat_options(config, options);
+  std::unique_ptr<Model> model = adapter.make(config);
+  config.finish();
+  if (options.every == 0) throw UsageError("--every must be at least 1");
+
+  std::vector<std::string> in_columns{"t"};
+  for (auto& c : model->inputs()) in_columns.push_back(std::move(c));
+  std::vector<std::string> out_columns{"t"};
+  for (auto& c : model->outputs()) out_columns.push_back(std::move(c));
+
+  // 2. Open both ends (input first: a bad input path must not truncate the output file). A .mat
+  // input (or one given MAT options) is read by MatReader, anything else as CSV.
+  const bool is_mat =
+      is_mat_path(options.input) || options.mat_variable || !options.mat_columns.empty();
+  if (is_mat) {
+    MatReader reader(options.input, mat);
+    CsvWriter writer(options.output);
+    install_stop_handlers();
+    return stream(reader, writer, model.get(), in_columns, out_columns, options);
+  }
+  CsvReader reader(options.input);
+  CsvWriter writer(options.output);
+  install_stop_handlers();
+  return stream(reader, writer, model.get(), in_columns, out_columns, options);
 }
 
 }  // namespace dremcli

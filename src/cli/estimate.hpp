@@ -11,6 +11,9 @@
 //     header, t not strictly increasing, or a row the model rejects: exit 3 with
 //     "drem: FILE:LINE: ..." after every row before it is written and flushed. A file with a
 //     header and no rows is not an error: the output is the header alone, exit 0, and a warning.
+//   - A MATLAB .mat input (a name ending in .mat, or --mat-variable / --mat-columns given) is
+//     read by MatReader (mat_input.hpp) behind the same row interface; its rows are named
+//     "FILE:VARIABLE:ROW" in messages.
 //   - --skip-bad-rows: a bad row (not a missing column or an empty file) is a warning instead,
 //     the first ten shown, and "drem: skipped N bad rows" at the end; exit 0. The time check is
 //     then against the last good row.
@@ -38,6 +41,10 @@ struct EstimateOptions {
   std::vector<std::string> sets;           // "key=value", applied after the file, in order
   std::size_t every = 1;                   // write output rows 0, N, 2N, ... (of the good rows)
   bool skip_bad_rows = false;              // a bad row is a warning, counted at the end
+  // MAT input (mat_input.hpp; used for an input named *.mat, or when either is given): the
+  // variable and its column names (else the config keys input.mat_variable, input.mat_columns).
+  std::optional<std::string> mat_variable;
+  std::vector<std::string> mat_columns;
 };
 
 // Builds the config (file, then --set), then the model (ConfigError, exit 2, before any data is

@@ -20,6 +20,7 @@
 #include <cctype>
 #include <cmath>
 #include <memory>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -39,7 +40,8 @@ constexpr ConfigKey timevarying_keys[] = {
      "input columns held between samples (a regressor of these only: zero-order hold)"},
     {"parameter.N.name", "string", "", "name of parameter N (its output columns)"},
     {"parameter.N.regressor", "string", "",
-     "its regressor f_N: an input column, or an expression of input columns and t (muparser)"},
+     "its regressor f_N: an input column, or an expression of input columns and t (muparser; "
+     "constants pi and deg = pi/180, e.g. delta*deg for a rudder logged in degrees)"},
     {"parameter.N.generator", "string", "polynomial", "polynomial, sinusoid or exponential"},
     {"parameter.N.degree", "integer", "0", "polynomial: the degree (>= 0)"},
     {"parameter.N.omega", "number", "", "sinusoid: the known frequency [rad/s]"},
@@ -59,14 +61,23 @@ bool is_identifier(const std::string& s) {
   return true;
 }
 
-// The names an expression uses besides muparser's functions and constants (_pi, _e): muparser's
-// variable factory is called once for each.
+// Constants an expression may use besides muparser's (_pi, _e): pi, and deg = pi / 180 for a
+// signal logged in degrees (regressor = "delta*deg", or "delta*pi/180"). They hide input columns
+// of the same names.
+void define_constants(mu::Parser& p) {
+  p.DefineConst("pi", std::numbers::pi);
+  p.DefineConst("deg", std::numbers::pi / 180.0);
+}
+
+// The names an expression uses besides muparser's functions and constants (_pi, _e) and
+// define_constants(): muparser's variable factory is called once for each.
 std::vector<std::string> names_in(const std::string& expr) {
   struct Found {
     std::vector<std::string> names;
     std::vector<std::unique_ptr<double>> storage;
   } found;
   mu::Parser p;
+  define_constants(p);
   p.SetVarFactory(
       [](const char* name, void* user) -> double* {
         auto* f = static_cast<Found*>(user);
@@ -115,6 +126,7 @@ class TimeVarying final : public Model {
                                  "signals (for a term a(t) alone, add a column of ones)");
           }
           auto p = std::make_unique<mu::Parser>();
+          define_constants(*p);
           for (const auto& name : used) {
             double* v =
                 name == "t" ? &t_ : &values_[static_cast<std::size_t>(column(config, key, name))];

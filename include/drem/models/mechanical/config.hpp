@@ -51,6 +51,16 @@ struct Config {
     return c;
   }
 
+  /// The standalone model's defaults (`drem estimate mechanical`), for measured signals sampled at
+  /// about 1 kHz with a quantised encoder: betas 20, 40, 80, the rest as the defaults. Slower
+  /// filters pass less of the encoder's quantisation noise into p^2/(p+beta)^2[theta] (with 50,
+  /// 75, 100 one HSM150 run ends with j 28 % low; docs/real-data.md) and start later (15 / 20 s).
+  static Config measured() {
+    Config c;
+    c.betas = {S(20), S(40), S(80)};
+    return c;
+  }
+
   Problems validate(const Keys& k = {}) const {
     Problems p = betas.validate(k.betas, 3);
     p.check(theta_hold != Hold::zero_order && theta_hold != Hold::first_order, k.theta_hold,

@@ -1,0 +1,107 @@
+// Model `mechanical`: online identification of inertia j, viscous friction f and a constant load
+// torque tau_L from an angle and a torque (seed 002's stage 2 as a model of its own, docs/pmsm.md
+// and docs/real-data.md):
+//   drem estimate mechanical --input log.csv --set columns.torque=torque_meas
+// Input columns t, theta (angle [rad], wrapped or not), torque [N m] (their names set by
+// columns.theta and columns.torque); output columns t, j, f, tau_L, w, converged (1 or 0).
+// The keys are those of the PMSM model's stage 2 (mechanical_keys.hpp) at the top level; the
+// library's dremlib::mechanical::Estimator does the work.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "drem/models/mechanical/estimator.hpp"
+#include "mechanical_keys.hpp"
+#include "model.hpp"
+
+namespace dremcli {
+
+namespace {
+
+using Cfg = dremlib::mechanical::Config<double>;
+
+const std::vector<ConfigKey>& mechanical_key_docs() {
+  static const std::vector<ConfigKey> k = {
+      {"preset", "string", "\"measured\"",
+       "measured (measured data at ~1 kHz, quantised encoder: betas 20, 40, 80), default (the "
+       "PMSM model's stage 2: betas 50, 75, 100) or paper (seed 002's stage 2); keys set below "
+       "override it"},
+      {"columns.theta", "string", "\"theta\"", "input column holding the angle [rad]"},
+      {"columns.torque", "string", "\"torque\"",
+       "input column holding the torque [N m] (j, f, tau_L take its unit)"},
+      DREM_MECHANICAL_FILTER_KEYS("", "[20, 40, 80]"),
+      DREM_MECHANICAL_DREM_KEYS("", "1", "500", "prior (j, f, tau_L)"),
+  };
+  return k;
+}
+
+class Mechanical final : public Model {
+ public:
+  Mechanical(const Cfg& cfg, std::string theta, std::string torque)
+      : est_(cfg), theta_(std::move(theta)), torque_(std::move(torque)) {}
+
+  std::vector<std::string> inputs() const override { return {theta_, torque_}; }
+  std::vector<std::string> outputs() const override {
+    return {"j", "f", "tau_L", "w", "converged"};
+  }
+
+  RowError update(double t, std::span<const double> in, std::span<double> out) override {
+    const auto& e = est_.update({t, in[0], in[1]});
+    using dremlib::mechanical::SampleStatus;
+    if (e.status != SampleStatus::accepted && e.status != SampleStatus::first) {
+      return std::string(dremlib::mechanical::to_string(e.status));
+    }
+    out[0] = e.j;
+    out[1] = e.f;
+    out[2] = e.tau_L;
+    out[3] = e.w;
+    out[4] = e.converged ? 1.0 : 0.0;
+    return std::nullopt;
+  }
+
+ private:
+  dremlib::mechanical::Estimator<double> est_;
+  std::string theta_, torque_;
+};
+
+std::string read_column(ConfigReader& config, const std::string& key, const char* fallback) {
+  std::string name = config.get(key, fallback);
+  if (name.empty() || name == "t" || name.find_first_of(",\"") != std::string::npos) {
+    config.fail(
+        key, "must name an input column other than t (no commas or quotes), got \"" + name + "\"");
+  }
+  return name;
+}
+
+std::unique_ptr<Model> make_mechanical(ConfigReader& config) {
+  std::string theta = read_column(config, "columns.theta", "theta");
+  std::string torque = read_column(config, "columns.torque", "torque");
+  if (theta == torque) config.fail("columns.torque", "must differ from columns.theta");
+  const std::string preset = config.get("preset", "measured");
+  Cfg c;
+  if (preset == "measured") {
+    c = Cfg::measured();
+  } else if (preset == "paper") {
+    c = Cfg::paper();
+  } else if (preset != "default") {
+    config.fail("preset",
+                "expected \"measured\", \"default\" or \"paper\", got \"" + preset + "\"");
+  }
+  mechanical_keys::read(config, "", c);
+  mechanical_keys::check(config, "", c.validate());
+  return std::make_unique<Mechanical>(c, std::move(theta), std::move(torque));
+}
+
+}  // namespace
+
+const ModelAdapter& mechanical_model() {
+  static const ModelAdapter adapter{
+      .name = "mechanical",
+      .summary = "rotor mechanics: inertia j, friction f, load tau_L from an angle and a torque",
+      .keys = mechanical_key_docs(),
+      .make = make_mechanical,
+  };
+  return adapter;
+}
+
+}  // namespace dremcli
