@@ -7,6 +7,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "compare.hpp"
 #include "errors.hpp"
 #include "estimate.hpp"
 #include "help.hpp"
@@ -110,7 +111,9 @@ int main(int argc, char** argv) {
   auto* estimate = app.add_subcommand(
       "estimate", "estimate a model's parameters from a CSV of samples, streaming");
   estimate->add_option("MODEL", model_name, "the model: " + model_names())->required();
-  estimate->add_option("-i,--input", est.input, "input CSV ('-' = standard input)")->required();
+  estimate
+      ->add_option("-i,--input", est.input, "input CSV ('-' = standard input) or MATLAB .mat file")
+      ->required();
   estimate->add_option("-c,--config", config_file, "config file (TOML)");
   estimate->add_option("--set", est.sets, "override a config key: key=value (repeatable)")
       ->allow_extra_args(false)
@@ -118,6 +121,16 @@ int main(int argc, char** argv) {
   estimate->add_option("-o,--output", est.output, "output CSV ('-' = standard output, default)");
   estimate->add_option("--every", est.every, "write every Nth output row (rows 0, N, 2N, ...)")
       ->check(CLI::PositiveNumber);
+  estimate->add_option(
+      "--mat-variable", est.mat_variable,
+      "MAT input (*.mat): the variable holding the samples (config input.mat_variable; "
+      "default: the only matrix)");
+  estimate
+      ->add_option("--mat-columns", est.mat_columns,
+                   "MAT input: the name of each column of that matrix, in order (config "
+                   "input.mat_columns)")
+      ->delimiter(',')
+      ->type_name("NAME,...");
   estimate->add_flag("--skip-bad-rows", est.skip_bad_rows,
                      "warn about bad rows and go on (their count is printed at the end)");
   estimate->footer([&model_name] { return models_help(model_name); });
@@ -134,6 +147,32 @@ int main(int argc, char** argv) {
       ->allow_extra_args(false)
       ->type_name("KEY=VALUE");
   simulate->footer([&sim] { return scenarios_help(sim.scenario); });
+
+  // compare
+  CompareOptions cmp;
+  std::string cmp_out_dir, cmp_input;
+  auto* compare = app.add_subcommand(
+      "compare", "DREM beside RLS, a Kalman filter and a plain gradient on a scenario's samples");
+  std::string cmp_config;
+  compare
+      ->add_option("SCENARIO", cmp.target,
+                   "built-in scenario name or .toml file; with --input, the model (chirp, pmsm)")
+      ->required();
+  compare->add_option("-i,--input", cmp_input,
+                      "CSV of samples with the model's input columns and the truth as true_NAME");
+  compare->add_option("-c,--config", cmp_config, "the model's config file (TOML), with --input");
+  compare->add_option("-o,--output-dir", cmp_out_dir,
+                      "output directory (default: out/compare_SCENARIO)");
+  compare->add_option("--set", cmp.sets, "override a scenario key: key=value (repeatable)")
+      ->allow_extra_args(false)
+      ->type_name("KEY=VALUE");
+  compare->footer(
+      "Writes DIR/comparison.csv (method, parameter, final_rel_error, settled_at, "
+      "max_error_after_settling, ns_per_update, setting, mean_error_last_fifth), DIR/tuning.csv, "
+      "DIR/errors.csv and "
+      "DIR/comparison_errors.png. With --input FILE: truth columns true_NAME for every "
+      "parameter (chirp: A, omega0, phi; pmsm: R, L, lambda_m, j, f, tau_L). See "
+      "docs/comparison.md.");
 
   auto* list_cmd = app.add_subcommand("list", "list the models and scenarios, one line each");
 
@@ -163,6 +202,12 @@ int main(int argc, char** argv) {
     if (*simulate) {
       if (!out_dir.empty()) sim.out_dir = out_dir;
       return run_simulate(sim, scenarios());
+    }
+    if (*compare) {
+      if (!cmp_out_dir.empty()) cmp.out_dir = cmp_out_dir;
+      if (!cmp_input.empty()) cmp.input = cmp_input;
+      if (!cmp_config.empty()) cmp.config_file = cmp_config;
+      return run_compare(cmp, scenarios());
     }
     if (*list_cmd) return list();
   } catch (const UsageError& e) {

@@ -47,6 +47,8 @@ struct Series {
   bool relative = false;
 };
 
+struct ComparisonRecord;  // compare.hpp
+
 // One axes of a figure.
 struct Panel {
   std::string ylabel{};  // with units, "R [Ohm]"
@@ -82,6 +84,11 @@ class Simulation {
   // Runs to the end, one sink.row() per output sample, t strictly increasing. A failure is an
   // exception (std::runtime_error: "drem: scenario 'NAME' failed: ...", exit 1).
   virtual void run(RowSink& sink) = 0;
+  // For `drem compare` (compare.hpp): the scenario's estimator run on its samples (noise_free:
+  // with the noise switched off), recorded with the regression it formed; null if not supported.
+  virtual std::shared_ptr<ComparisonRecord> record_comparison(bool /*noise_free*/) const {
+    return nullptr;
+  }
 };
 
 struct ScenarioAdapter {

@@ -187,6 +187,10 @@ int make_figures(const fs::path& spec) {
 
 }  // namespace
 
+int run_plot_script(const fs::path& spec) {
+  return make_figures(spec);
+}
+
 std::string json_string(std::string_view s) {
   std::string out = "\"";
   for (const char c : s) {
@@ -251,9 +255,9 @@ std::string figures_json(const std::string& csv_name, const std::vector<Figure>&
   return s;
 }
 
-int run_simulate(const SimulateOptions& options, std::span<const ScenarioAdapter* const> adapters) {
+LoadedScenario load_scenario(const std::string& arg, const std::vector<std::string>& sets,
+                             std::span<const ScenarioAdapter* const> adapters) {
   // 1. Which scenario: a path, a built-in file, or an adapter run with its defaults.
-  const std::string& arg = options.scenario;
   std::optional<fs::path> file;
   std::string name;
   std::error_code ec;
@@ -277,7 +281,7 @@ int run_simulate(const SimulateOptions& options, std::span<const ScenarioAdapter
 
   // 2. Its config, and the simulation: every usage error before it runs.
   toml::table root = file ? load_config_file(file->string()) : toml::table{};
-  for (const auto& s : options.sets) apply_set(root, s);
+  for (const auto& s : sets) apply_set(root, s);
   ConfigReader config(std::move(root));
   const auto kind_key = config.find<std::string>("scenario");
   config.find<std::string>("description");
@@ -297,6 +301,12 @@ int run_simulate(const SimulateOptions& options, std::span<const ScenarioAdapter
   config.add_hints(adapter->keys);
   std::unique_ptr<Simulation> sim = adapter->make(config);
   config.finish();
+  return {name, std::move(sim)};
+}
+
+int run_simulate(const SimulateOptions& options, std::span<const ScenarioAdapter* const> adapters) {
+  auto [name, sim] = load_scenario(options.scenario, options.sets, adapters);
+  std::error_code ec;
 
   const std::vector<std::string> columns = sim->columns();
   const std::vector<Figure> figures = sim->figures();

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -17,6 +18,19 @@ struct SimulateOptions {
   std::optional<std::string> out_dir;  // default: out/NAME
   std::vector<std::string> sets;       // "key=value" overrides of the scenario file
 };
+
+// The scenario that a `drem simulate` (or `drem compare`) argument names, configured from its file
+// and the "key=value" overrides: every usage and config error is thrown here (exit 2).
+struct LoadedScenario {
+  std::string name;
+  std::unique_ptr<Simulation> simulation;
+};
+LoadedScenario load_scenario(const std::string& arg, const std::vector<std::string>& sets,
+                             std::span<const ScenarioAdapter* const> adapters);
+
+// Runs python/drem_plot.py on a figure spec (figures.json); 0 also when python or matplotlib is
+// missing (reported on stderr), 1 when the script failed.
+int run_plot_script(const std::filesystem::path& spec);
 
 // Throws UsageError / ConfigError (exit 2, before the simulation starts), IoError; returns the
 // exit code otherwise: 0, or 1 when the simulation or the plot script failed.

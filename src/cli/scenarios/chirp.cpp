@@ -8,6 +8,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "compare_records.hpp"
 #include "drem/models/chirp/estimator.hpp"
 #include "drem/sim/chirp.hpp"
 #include "models/chirp.hpp"
@@ -107,6 +108,10 @@ class ChirpScenario final : public Simulation {
                                  .style = "error",
                                  .minus = "phi_true"}}}}},
     };
+  }
+
+  std::shared_ptr<ComparisonRecord> record_comparison(bool noise_free) const override {
+    return record_chirp(sig_, t0_, t_end_, rate_, noise_sd_, seed_, cfg_, noise_free);
   }
 
   void run(RowSink& sink) override {

@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "compare_records.hpp"
 #include "drem/models/timevarying/estimator.hpp"
 #include "drem/sim/nomoto.hpp"
 #include "models/timevarying.hpp"
@@ -112,6 +113,10 @@ class NomotoScenario final : public Simulation {
                      .log_y = true,
                      .series = {{.column = "w", .label = "w", .style = "signal"}}}}});
     return figs;
+  }
+
+  std::shared_ptr<ComparisonRecord> record_comparison(bool noise_free) const override {
+    return record_nomoto(run_, cfg_, noise_free);
   }
 
   void run(RowSink& sink) override {

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "compare_records.hpp"
 #include "drem/models/pmsm/estimator.hpp"
 #include "drem/sim/pmsm_drive.hpp"
 #include "models/pmsm.hpp"
@@ -112,6 +113,10 @@ class PmsmScenario final : public Simulation {
     }
     rel.panels = {p1, p2};
     return {paper, rel};
+  }
+
+  std::shared_ptr<ComparisonRecord> record_comparison(bool noise_free) const override {
+    return record_pmsm(drive_, est_, duration_, load_, noise_free);
   }
 
   void run(RowSink& sink) override {
