@@ -1,6 +1,7 @@
 // Core benchmarks: one iteration is one update of a warmed-up estimator on recorded samples.
 #include <benchmark/benchmark.h>
 
+#include "model_workloads.hpp"
 #include "workloads.hpp"
 
 namespace {
@@ -16,6 +17,38 @@ void run(benchmark::State& state) {
 }
 BENCHMARK(run<dremlib::bench::GenericDremP3<double>>)->Name("generic_drem_p3/double");
 BENCHMARK(run<dremlib::bench::GenericDremP3<float>>)->Name("generic_drem_p3/float");
+
+template <typename W>
+void run_model(benchmark::State& state) {
+  W w;
+  for (auto _ : state) {
+    w.step();
+    benchmark::DoNotOptimize(w.value());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(run_model<dremlib::bench::PmsmUpdate<double>>)->Name("pmsm_update/double");
+BENCHMARK(run_model<dremlib::bench::PmsmUpdate<float>>)->Name("pmsm_update/float");
+BENCHMARK(run_model<dremlib::bench::ChirpUpdate<double>>)->Name("chirp_update/double");
+BENCHMARK(run_model<dremlib::bench::ChirpUpdate<float>>)->Name("chirp_update/float");
+BENCHMARK(run_model<dremlib::bench::TimevaryingUpdate<double>>)->Name("timevarying_update/double");
+BENCHMARK(run_model<dremlib::bench::TimevaryingUpdate<float>>)->Name("timevarying_update/float");
+
+// Cost per sample against the length of the record already run (state.range(0) samples).
+template <typename S>
+void mechanical_after(benchmark::State& state) {
+  dremlib::bench::MechanicalAfter<S> w(state.range(0));
+  for (auto _ : state) {
+    w.step();
+    benchmark::DoNotOptimize(w.value());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(mechanical_after<double>)
+    ->Name("scaling/mechanical_update_after_samples/double")
+    ->Arg(1000)
+    ->Arg(100000)
+    ->Arg(10000000);
 
 template <typename S>
 void mix_q(benchmark::State& state) {

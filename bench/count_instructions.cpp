@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "model_workloads.hpp"
 #include "workloads.hpp"
 
 namespace {
@@ -15,13 +16,33 @@ int run(long n) {
   std::printf("%g\n", static_cast<double>(w.theta()(0)));
   return 0;
 }
+template <typename W>
+int run_model(long n) {
+  W w;
+  for (long i = 0; i < n; ++i) w.step();
+  std::printf("%g\n", static_cast<double>(w.value()));
+  return 0;
+}
+using namespace dremlib::bench;
+struct Entry {
+  const char* name;
+  int (*run)(long);
+};
+constexpr Entry kWorkloads[] = {
+    {"generic_drem_p3/double", run<GenericDremP3<double>>},
+    {"generic_drem_p3/float", run<GenericDremP3<float>>},
+    {"pmsm_update/double", run_model<PmsmUpdate<double>>},
+    {"pmsm_update/float", run_model<PmsmUpdate<float>>},
+    {"chirp_update/double", run_model<ChirpUpdate<double>>},
+    {"chirp_update/float", run_model<ChirpUpdate<float>>},
+    {"timevarying_update/double", run_model<TimevaryingUpdate<double>>},
+    {"timevarying_update/float", run_model<TimevaryingUpdate<float>>},
+};
 }  // namespace
-
-constexpr const char* kWorkloads[] = {"generic_drem_p3/double", "generic_drem_p3/float"};
 
 int main(int argc, char** argv) {
   if (argc == 2 && !std::strcmp(argv[1], "--list")) {
-    for (const char* w : kWorkloads) std::printf("%s\n", w);
+    for (const auto& w : kWorkloads) std::printf("%s\n", w.name);
     return 0;
   }
   if (argc != 3) {
@@ -30,9 +51,9 @@ int main(int argc, char** argv) {
   }
   const long n = std::atol(argv[2]);
   const char* w = argv[1];
-  if (!std::strcmp(w, "generic_drem_p3/double"))
-    return run<dremlib::bench::GenericDremP3<double>>(n);
-  if (!std::strcmp(w, "generic_drem_p3/float")) return run<dremlib::bench::GenericDremP3<float>>(n);
+  for (const auto& e : kWorkloads) {
+    if (!std::strcmp(w, e.name)) return e.run(n);
+  }
   std::fprintf(stderr, "drem_count: unknown workload '%s'\n", w);
   return 2;
 }

@@ -1,0 +1,188 @@
+// bench/model_workloads.hpp: one update() of each model, warmed up, on samples recorded from the
+// simulators of the papers' examples (include/drem/sim).
+//
+// Each workload records a run once, feeds the estimator the first part (warm-up: past every start
+// time, so that all the work of a steady-state update is done), then replays a window of the
+// rest for as long as the benchmark asks: at each wrap the time stamps go on increasing by the
+// window's length, so the estimator sees one jump in its signals per window. The cost of an
+// update does not depend on the values it is given (no data-dependent loops), so the replay
+// measures the steady state; the jump only makes the estimates wrong, which a benchmark ignores.
+// The timevarying model takes float time stamps in its float build, which could not go on
+// growing for millions of samples without h losing its digits: the float workload restarts
+// (reset()) at each wrap instead, so one update in 5000 is a restart, which recomputes the filter
+// coefficients (about 10 % of its figure).
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <type_traits>
+#include <vector>
+
+#include "drem/models/chirp/estimator.hpp"
+#include "drem/models/mechanical/estimator.hpp"
+#include "drem/models/pmsm/pmsm.hpp"
+#include "drem/models/timevarying/estimator.hpp"
+#include "drem/sim/chirp.hpp"
+#include "drem/sim/nomoto.hpp"
+#include "drem/sim/pmsm_drive.hpp"
+
+namespace dremlib::bench {
+
+/// A window of recorded samples replayed with time going on.
+template <typename Sample>
+class Replay {
+ public:
+  Replay() = default;
+  Replay(std::vector<Sample> window, double period) : w_(std::move(window)), period_(period) {}
+  /// The next sample, its time moved on by the windows already replayed.
+  Sample next() {
+    Sample s = w_[k_];
+    s.t = static_cast<decltype(s.t)>(static_cast<double>(s.t) + offset_);
+    advance();
+    return s;
+  }
+  /// The next sample as recorded; wrapped() tells when the window starts again.
+  const Sample& next_as_recorded() {
+    const Sample& s = w_[k_];
+    advance();
+    return s;
+  }
+  bool at_start() const { return k_ == 0; }
+
+ private:
+  void advance() {
+    if (++k_ == w_.size()) {
+      k_ = 0;
+      offset_ += period_;
+    }
+  }
+  std::vector<Sample> w_;
+  double period_ = 0.0;
+  std::size_t k_ = 0;
+  double offset_ = 0.0;
+};
+
+/// pmsm_update: both stages with the paper's settings (Config::paper()) on the paper's noisy drive
+/// at 100 kHz (SPEC 4.4); warm-up to 0.41 s (stage 2 starts at 0.4 s), replay of [0.41, 0.45).
+template <typename S>
+class PmsmUpdate {
+ public:
+  PmsmUpdate() : est_(make_config()) {
+    sim::PmsmDrive drive(sim::DriveConfig::paper());
+    std::vector<pmsm::Sample<S>> window;
+    while (drive.t() < 0.45 - 0.5e-5) {
+      const auto d = drive.step();
+      const pmsm::Sample<S> s{d.t,         S(d.theta),   S(d.i_alpha),
+                              S(d.i_beta), S(d.u_alpha), S(d.u_beta)};
+      if (d.t < 0.41 - 0.5e-5) {
+        est_.update(s);
+      } else {
+        window.push_back(s);
+      }
+    }
+    const double period = static_cast<double>(window.size()) / 100e3;
+    replay_ = Replay<pmsm::Sample<S>>(std::move(window), period);
+  }
+  void step() { est_.update(replay_.next()); }
+  S value() const { return est_.estimate().R; }
+
+ private:
+  static pmsm::Config<S> make_config() {
+    return pmsm::Config<S>::paper(sim::DriveConfig::paper().motor.pole_pairs);
+  }
+  pmsm::Estimator<S> est_;
+  Replay<pmsm::Sample<S>> replay_;
+};
+
+/// chirp_update: the paper's example (seed 001: n = 3, A = 1.5, w0 = 2.1, from t0 = 1 s at
+/// 10 kHz) with the default settings; warm-up to 4 s, replay of [4, 8).
+template <typename S>
+class ChirpUpdate {
+ public:
+  using Estimator = chirp::Estimator<S, double>;
+  ChirpUpdate() : est_(typename Estimator::Config{}) {
+    const sim::PowerLawChirp sig{};
+    std::vector<typename Estimator::Sample> window;
+    for (long k = 0; k < 70000; ++k) {
+      const long double t = 1.0L + static_cast<long double>(k) / 10000.0L;
+      const typename Estimator::Sample s{static_cast<double>(t), S(sig.value(t))};
+      if (k < 30000) {
+        est_.update(s);
+      } else {
+        window.push_back(s);
+      }
+    }
+    replay_ = Replay<typename Estimator::Sample>(std::move(window), 4.0);
+  }
+  void step() { est_.update(replay_.next()); }
+  S value() const { return est_.estimate().A; }
+
+ private:
+  Estimator est_;
+  Replay<typename Estimator::Sample> replay_;
+};
+
+/// timevarying_update: the Nomoto example (seed 000, scenarios/nomoto.toml) with the paper's
+/// settings at 1 kHz; warm-up to 5 s, replay of [5, 10).
+template <typename S>
+class TimevaryingUpdate {
+ public:
+  TimevaryingUpdate() : est_(timevarying::Config<S>::paper()) {
+    const sim::NomotoRun run;  // a = -0.5 t, b = -0.2 t, u = 15, f = y|y|, 10 s at 1 kHz
+    std::vector<timevarying::Sample<S>> window;
+    for (const auto& r : sim::simulate_nomoto(run)) {
+      timevarying::Sample<S> s;
+      s.t = S(r.t);
+      s.y = S(r.y_measured);
+      s.f[0] = S(r.y_measured * std::abs(r.y_measured));
+      s.f[1] = S(r.u);
+      if (r.t < 5.0 - 0.5e-3) {
+        est_.update(s);
+      } else {
+        window.push_back(s);
+      }
+    }
+    const double period = static_cast<double>(window.size()) / 1000.0;
+    replay_ = Replay<timevarying::Sample<S>>(std::move(window), period);
+  }
+  void step() {
+    if constexpr (std::is_same_v<S, double>) {
+      est_.update(replay_.next());
+    } else {
+      if (replay_.at_start()) est_.reset();
+      est_.update(replay_.next_as_recorded());
+    }
+  }
+  S value() const { return est_.estimate().value(0); }
+
+ private:
+  timevarying::Estimator<S> est_;
+  Replay<timevarying::Sample<S>> replay_;
+};
+
+/// Scaling: the mechanical model (seed 002's stage 2, defaults) at 10 kHz on a rotor driven by a
+/// closed-form torque, after `warm` samples: the cost of an update must not depend on how long the
+/// record has run (time stamps t_k = k / 10 kHz grow, the angle grows without bound).
+template <typename S>
+class MechanicalAfter {
+ public:
+  explicit MechanicalAfter(long warm) {
+    for (long k = 0; k < warm; ++k) est_.update(sample(k));
+    k_ = warm;
+  }
+  void step() { est_.update(sample(k_++)); }
+  S value() const { return est_.estimate().j; }
+
+ private:
+  // omega = 50 + 10 sin(3 t): theta = 50 t - (10/3) cos(3 t); T = j theta'' + f theta' + tau_L.
+  static mechanical::Sample<S> sample(long k) {
+    const double t = static_cast<double>(k) / 1e4;
+    const double theta = 50.0 * t - 10.0 / 3.0 * std::cos(3.0 * t);
+    const double omega = 50.0 + 10.0 * std::sin(3.0 * t), alpha = 30.0 * std::cos(3.0 * t);
+    return {t, S(theta), S(1.2e-4 * alpha + 7e-5 * omega + 0.02)};
+  }
+  mechanical::Estimator<S> est_;
+  long k_ = 0;
+};
+
+}  // namespace dremlib::bench
