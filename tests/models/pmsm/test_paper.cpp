@@ -45,10 +45,10 @@ TEST(PmsmPaper, defaults_without_noise_meet_the_targets_from_0_5_and_0_6_s) {
 TEST(PmsmPaper, float_defaults_without_noise) {
   const Outcome o = evaluate<float>(pmsm_test::defaults<float>(5), paper_run(false), 0.5, 0.6);
   print("defaults, float, noise-free, 100 kHz", o);
-  // Measured: 1.03e-5 (R) and 1.6e-4 (tau_L). Stage 1 is held at 1e-5 by the finite-time
-  // estimator's float state (its gain step k h ~ 5e-3 leaves eps / (k h)); with that one part in
-  // double, float gives 1.8e-6 (docs/pmsm.md).
-  EXPECT_LT(o.max_after1.stage1(), 1.3e-5);
+  // Measured: 7.4e-6 (L) and 1.6e-4 (tau_L), within the 1e-5 since the finite-time
+  // estimator adds its xi increment with TwoSum (before: 1.03e-5, its float state stalled within
+  // eps / (k h) of the target; docs/pmsm.md).
+  EXPECT_LT(o.max_after1.stage1(), 9e-6);
   EXPECT_LT(o.max_after2.stage2(), 2.5e-4);
   EXPECT_EQ(o.skipped, 0);
 }
