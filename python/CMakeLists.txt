@@ -39,15 +39,35 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/include/drem/models/pmsm/estimator.hpp)
   list(APPEND drem_py_sources src/pmsm.cpp)
   set(drem_py_defs DREM_PY_PMSM)
 endif()
+# drem.timevarying runs the drem command's own adapter (src/cli/models/timevarying.cpp: config keys,
+# muparser regressor expressions, output columns) with its ConfigReader (src/cli/config.cpp), so
+# both are compiled into the extension; they need toml++ and muparser, as the command does.
+set(drem_cli_dir ${PROJECT_SOURCE_DIR}/src/cli)
+if(EXISTS ${drem_cli_dir}/models/timevarying.cpp
+   AND EXISTS ${PROJECT_SOURCE_DIR}/include/drem/models/timevarying/estimator.hpp)
+  find_package(tomlplusplus QUIET)
+  find_package(muparser QUIET)
+  if(tomlplusplus_FOUND AND muparser_FOUND)
+    list(APPEND drem_py_sources src/timevarying.cpp ${drem_cli_dir}/config.cpp
+      ${drem_cli_dir}/models/timevarying.cpp)
+    list(APPEND drem_py_defs DREM_PY_TIMEVARYING)
+    set(drem_py_libs tomlplusplus::tomlplusplus muparser::muparser)
+  else()
+    message(STATUS "drem Python module: drem.timevarying skipped (toml++ or muparser not found; "
+      "apt-get install libtomlplusplus-dev libmuparser-dev)")
+  endif()
+endif()
 # NO_EXTRAS: no LTO (a handful of translation units; it only adds link time and lto-wrapper noise).
 pybind11_add_module(_drem MODULE NO_EXTRAS ${drem_py_sources})
 target_compile_definitions(_drem PRIVATE ${drem_py_defs})
-target_include_directories(_drem PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(_drem PRIVATE drem::drem drem_warnings)
+target_include_directories(_drem PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${drem_cli_dir})
+target_link_libraries(_drem PRIVATE drem::drem drem_warnings ${drem_py_libs})
 set_target_properties(_drem PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${drem_py_dir})
 
 # The pure-Python package, copied beside the extension at build time.
+# drem_plot.py (the CLI's figure script) goes in too: drem.plot draws with it.
 file(GLOB drem_py_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/drem/*.py)
+list(APPEND drem_py_files ${CMAKE_CURRENT_SOURCE_DIR}/drem_plot.py)
 set(drem_py_copied)
 foreach(f IN LISTS drem_py_files)
   get_filename_component(name ${f} NAME)

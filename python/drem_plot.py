@@ -27,6 +27,58 @@ NO_MATPLOTLIB = 10
 MAX_POINTS = 200_000  # longer series are thinned by a constant stride before plotting
 
 
+STYLES = {
+    "truth": dict(linestyle="--", color="black", linewidth=1.2, alpha=0.8),
+    "estimate": dict(linestyle="-", linewidth=1.5),
+    "error": dict(linestyle="-", linewidth=1.2),
+    "signal": dict(linestyle="-", linewidth=0.8),
+}
+
+
+def draw(fig_spec, column, axes=None):
+    """Draws one figure of a spec (the "figures" items above) and returns its Figure.
+
+    column(name) returns the array of a column. With axes (one per panel) the panels are drawn
+    there, in their figure; else a new figure is made. Also used by the Python package: drem.plot.
+    """
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    panels = fig_spec.get("panels", [])
+    x = column(fig_spec.get("x", "t"))
+    if axes is None:
+        fig, grid = plt.subplots(
+            len(panels), 1, sharex=True, squeeze=False,
+            figsize=(8, 2.2 + 2.3 * len(panels)), constrained_layout=True)
+        axes = list(grid[:, 0])
+    else:
+        axes = list(np.atleast_1d(axes))
+        if len(axes) != len(panels):
+            raise ValueError(f"{len(panels)} panels need as many axes, got {len(axes)}")
+        fig = axes[0].figure
+    for ax, panel in zip(axes, panels):
+        for s in panel.get("series", []):
+            y = column(s["column"])
+            if s.get("minus"):
+                ref = column(s["minus"])
+                y = np.abs(y - ref)
+                if s.get("relative"):
+                    with np.errstate(divide="ignore", invalid="ignore"):
+                        y = y / np.abs(ref)
+            style = STYLES.get(s.get("style", "estimate"), STYLES["estimate"])
+            ax.plot(x, y, label=s.get("label") or s["column"], **style)
+        if panel.get("log_y"):
+            ax.set_yscale("log")
+        ax.set_ylabel(panel.get("ylabel", ""))
+        ax.grid(True, which="major", alpha=0.3)
+        if panel.get("series"):
+            ax.legend(loc="best", fontsize="small")
+    axes[-1].set_xlabel(fig_spec.get("xlabel", "t [s]"))
+    if fig_spec.get("title"):
+        fig.suptitle(fig_spec["title"])
+    return fig
+
+
 def main(argv):
     if len(argv) != 2:
         print("usage: drem_plot.py DIR/figures.json", file=sys.stderr)
@@ -58,39 +110,8 @@ def main(argv):
             raise KeyError(f"figure spec names column '{name}', which {csv_path} does not have")
         return data[:, index[name]]
 
-    styles = {
-        "truth": dict(linestyle="--", color="black", linewidth=1.2, alpha=0.8),
-        "estimate": dict(linestyle="-", linewidth=1.5),
-        "error": dict(linestyle="-", linewidth=1.2),
-        "signal": dict(linestyle="-", linewidth=0.8),
-    }
-
     for fig_spec in spec["figures"]:
-        panels = fig_spec.get("panels", [])
-        x = column(fig_spec.get("x", "t"))
-        fig, axes = plt.subplots(
-            len(panels), 1, sharex=True, squeeze=False,
-            figsize=(8, 2.2 + 2.3 * len(panels)), constrained_layout=True)
-        for ax, panel in zip(axes[:, 0], panels):
-            for s in panel.get("series", []):
-                y = column(s["column"])
-                if s.get("minus"):
-                    ref = column(s["minus"])
-                    y = np.abs(y - ref)
-                    if s.get("relative"):
-                        with np.errstate(divide="ignore", invalid="ignore"):
-                            y = y / np.abs(ref)
-                style = styles.get(s.get("style", "estimate"), styles["estimate"])
-                ax.plot(x, y, label=s.get("label") or s["column"], **style)
-            if panel.get("log_y"):
-                ax.set_yscale("log")
-            ax.set_ylabel(panel.get("ylabel", ""))
-            ax.grid(True, which="major", alpha=0.3)
-            if panel.get("series"):
-                ax.legend(loc="best", fontsize="small")
-        axes[-1, 0].set_xlabel(fig_spec.get("xlabel", "t [s]"))
-        if fig_spec.get("title"):
-            fig.suptitle(fig_spec["title"])
+        fig = draw(fig_spec, column)
         fig.savefig(os.path.join(base, fig_spec["file"]), dpi=120)
         plt.close(fig)
     return 0

@@ -3,6 +3,7 @@
     import drem
     res = drem.chirp.estimate(t, y, n=2.5)       # batch: whole arrays in C++, GIL released
     est = drem.chirp.Estimator(n=2.5)            # streaming: est.update(t_k, y_k)
+    drem.plot.estimates(res)                     # the CLI's figures (matplotlib)
 
 One submodule per model of the C++ library, with the options and output columns of
 ``drem estimate MODEL``; ``config=`` takes the same TOML file as the CLI.
@@ -14,6 +15,10 @@ from . import batch
 
 if hasattr(_drem, "pmsm"):  # bound when its headers were there at build time
     from . import pmsm
+if hasattr(_drem, "timevarying"):  # bound when the CLI's adapter and muparser were found
+    from . import timevarying
+from . import plot
 
 __version__ = "0.1.0"
-__all__ = ["chirp", "batch"] + (["pmsm"] if hasattr(_drem, "pmsm") else [])
+__all__ = (["chirp", "batch", "plot"] + (["pmsm"] if hasattr(_drem, "pmsm") else [])
+           + (["timevarying"] if hasattr(_drem, "timevarying") else []))

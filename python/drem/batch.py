@@ -5,7 +5,7 @@
         r.path, r.ok, r.result, r.error
 
 Each file is a CSV as ``drem estimate MODEL --input`` reads it (a header; column t and the model's
-input columns by name); ``config`` is the CLI's TOML file path or the same as a dict. A file that
+input columns by name; for "timevarying" the columns its config names); ``config`` is the CLI's TOML file path or the same as a dict. A file that
 fails (cannot be read, a missing column, a bad row, a bad option) yields a record with ``error``
 set; the other files' results are never lost. ``client=None`` runs on local processes
 (concurrent.futures, ``max_workers``); a ``dask.distributed.Client`` runs the files on its
@@ -28,6 +28,7 @@ from ._result import Result
 INPUTS = {
     "chirp": ("y",),
     "pmsm": ("theta", "i_alpha", "i_beta", "u_alpha", "u_beta"),
+    "timevarying": None,  # the config's: the output column and the regressors' columns
 }
 
 
@@ -69,9 +70,13 @@ def estimate_file(path: str | os.PathLike, model: str, config: Any = None) -> Re
     """One file, in this process: the model's batch estimate over its columns."""
     if model not in INPUTS:
         raise ValueError(f"unknown model '{model}' (known: {', '.join(INPUTS)})")
-    cols = read_csv(path, INPUTS[model])
     import drem
 
+    if model == "timevarying":
+        est = drem.timevarying.Estimator(config)
+        cols = read_csv(path, est.inputs)
+        return est.run(cols["t"], {k: cols[k] for k in est.inputs})
+    cols = read_csv(path, INPUTS[model])
     if model == "chirp":
         return drem.chirp.estimate(cols["t"], cols["y"], config=config)
     i = np.vstack([cols["i_alpha"], cols["i_beta"]])

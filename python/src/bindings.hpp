@@ -45,5 +45,6 @@ inline std::size_t decimated(std::size_t n, std::size_t every) {
 
 void bind_chirp(py::module_& m);
 void bind_pmsm(py::module_& m);
+void bind_timevarying(py::module_& m);
 
 }  // namespace drempy
