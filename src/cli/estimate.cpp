@@ -153,6 +153,14 @@ int run_estimate(const ModelAdapter& adapter, const EstimateOptions& options) {
   // input (or one given MAT options) is read by MatReader, anything else as CSV.
   const bool is_mat =
       is_mat_path(options.input) || options.mat_variable || !options.mat_columns.empty();
+  // The config's MAT keys do not choose the reader (a config serves many inputs), so on an input
+  // read as CSV they would be ignored: an error instead of a silent skip.
+  if (!is_mat && (mat.variable || !mat.columns.empty())) {
+    const char* key = mat.variable ? "input.mat_variable" : "input.mat_columns";
+    throw ConfigError(key, std::string("config key '") + key +
+                               "': applies to a MATLAB .mat input, but '" + options.input +
+                               "' is read as CSV (name a .mat file, or remove the key)");
+  }
   if (is_mat) {
     MatReader reader(options.input, mat);
     CsvWriter writer(options.output);

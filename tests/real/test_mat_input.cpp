@@ -148,4 +148,19 @@ TEST(MatInput, a_missing_file_is_a_usage_error_and_leaves_the_output_alone) {
   EXPECT_EQ(dremtest::read_file(out), "keep\n");
 }
 
+// The config's MAT keys on an input read as CSV would be ignored: a config error (exit 2) naming
+// the key, before any row is written.
+TEST(MatInput, mat_keys_in_the_config_of_a_csv_input_are_a_config_error) {
+  TempDir dir;
+  const std::string csv = (dir.path() / "in.csv").string();
+  std::ofstream(csv) << "t,a\n0,1\n1,2\n";
+  const std::string cfg = (dir.path() / "c.toml").string();
+  std::ofstream(cfg) << "columns = [\"a\"]\n[input]\nmat_variable = \"data\"\n";
+  const auto r = run_drem({"estimate", "echo", "--input", csv, "--config", cfg});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("input.mat_variable"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("read as CSV"), std::string::npos) << r.err;
+  EXPECT_EQ(r.out, "");
+}
+
 }  // namespace
