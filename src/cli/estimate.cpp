@@ -57,6 +57,7 @@ int stream(Reader& reader, CsvWriter& writer, Model* model,
   std::uint64_t rows = 0;  // good rows
   std::uint64_t bad = 0;
   double prev_t = 0;
+  double first_step = 0;  // t_1 - t_0 of the good rows: the scale of a gap
   std::uint64_t prev_line = 0;
   std::size_t until_write = 0;  // good rows to go before the next written one
 
@@ -85,6 +86,22 @@ int stream(Reader& reader, CsvWriter& writer, Model* model,
       bad_row("column 't': " + format_number(t) + " is not after the previous time " +
               format_number(prev_t) + " (line " + std::to_string(prev_line) + ")");
       continue;
+    }
+    if (rows > 0 && options.max_gap > 0) {
+      const double step = t - prev_t;
+      if (first_step == 0) {
+        first_step = step;
+      } else if (step > options.max_gap * first_step) {
+        progress.done();
+        flush_all();
+        throw DataError(reader.name() + ":" + std::to_string(reader.line()) +
+                        ": column 't': " + format_number(t) + " comes " + format_number(step) +
+                        " after the previous time (line " + std::to_string(prev_line) +
+                        "): a gap of " + format_number(step / first_step) +
+                        " times the first step " + format_number(first_step) +
+                        " (more than --max-gap " + format_number(options.max_gap) +
+                        "; --max-gap 0 takes any step as one step of the declared hold)");
+      }
     }
     if (RowError e = model->update(t, model_in, model_out)) {
       bad_row(*e);

@@ -14,6 +14,10 @@
 //   - A MATLAB .mat input (a name ending in .mat, or --mat-variable / --mat-columns given) is
 //     read by MatReader (mat_input.hpp) behind the same row interface; its rows are named
 //     "FILE:VARIABLE:ROW" in messages.
+//   - Gaps: a row whose t is more than --max-gap (default 10) times the first step after the
+//     previous good row is a data error (exit 3, "a gap of ..."): the models would take the whole
+//     gap as one step of the declared hold, which is not what happened in it. --max-gap 0 accepts
+//     any step (irregular sampling). A gap is not a bad row: --skip-bad-rows does not skip it.
 //   - --skip-bad-rows: a bad row (not a missing column or an empty file) is a warning instead,
 //     the first ten shown, and "drem: skipped N bad rows" at the end; exit 0. The time check is
 //     then against the last good row.
@@ -41,6 +45,7 @@ struct EstimateOptions {
   std::vector<std::string> sets;           // "key=value", applied after the file, in order
   std::size_t every = 1;                   // write output rows 0, N, 2N, ... (of the good rows)
   bool skip_bad_rows = false;              // a bad row is a warning, counted at the end
+  double max_gap = 10;                     // largest step, in first steps (0: no limit)
   // MAT input (mat_input.hpp; used for an input named *.mat, or when either is given): the
   // variable and its column names (else the config keys input.mat_variable, input.mat_columns).
   std::optional<std::string> mat_variable;

@@ -131,6 +131,12 @@ int main(int argc, char** argv) {
                    "input.mat_columns)")
       ->delimiter(',')
       ->type_name("NAME,...");
+  estimate
+      ->add_option("--max-gap", est.max_gap,
+                   "largest step between rows, in first steps; a larger one is a data error "
+                   "(0: any step)")
+      ->default_val(10)
+      ->check(CLI::NonNegativeNumber);
   estimate->add_flag("--skip-bad-rows", est.skip_bad_rows,
                      "warn about bad rows and go on (their count is printed at the end)");
   estimate->footer([&model_name] { return models_help(model_name); });

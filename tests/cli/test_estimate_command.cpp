@@ -189,6 +189,10 @@ const BadCase bad_cases[] = {
      ":4: column 't': 0.5 is not after the previous time 0.5 (line 3)"},
     {"time_decreasing", "t,x,y\n0,1,2\n1,3,4\n\n0.25,5,6\n", "t,x,y\n0,1,2\n1,3,4\n",
      ":5: column 't': 0.25 is not after the previous time 1 (line 3)"},
+    {"time_gap", "t,x,y\n0,1,2\n1,3,4\n2,5,6\n13,7,8\n", "t,x,y\n0,1,2\n1,3,4\n2,5,6\n",
+     ":5: column 't': 13 comes 11 after the previous time (line 4): a gap of 11 times the first "
+     "step 1 (more than --max-gap 10; --max-gap 0 takes any step as one step of the declared "
+     "hold)"},
     {"line_counted_through_crlf_and_blank_lines", "t,x,y\r\n\r\n0,1,2\r\n1,x,4\r\n",
      "t,x,y\n0,1,2\n", ":4: column 'x': 'x' is not a number"},
     {"line_counted_through_a_quoted_newline", "t,x,y,n\n0,1,2,\"a\nb\"\n1,z,4,c\n",
@@ -216,6 +220,25 @@ TEST_F(CliEstimate, a_row_the_model_rejects_exits_3_with_the_models_reason) {
   EXPECT_EQ(r.out, "t,x,y\n0,1,2\n");
   EXPECT_EQ(r.err, "drem: " + path("data.csv") +
                        ":3: column 'x': 30 is above transform.reject_above = 10\n");
+}
+
+// A step up to --max-gap first steps is taken; --max-gap 0 takes any (irregular sampling); a gap
+// is not skipped by --skip-bad-rows (every later row would be a gap from the last good one).
+TEST_F(CliEstimate, max_gap_sets_the_largest_step_and_zero_takes_any) {
+  const std::string text = "t,x,y\n0,1,2\n1,3,4\n13,7,8\n14,9,10\n";
+  const std::string all = "t,x,y\n0,1,2\n1,3,4\n13,7,8\n14,9,10\n";
+  const auto wide = echo(text, {"--max-gap", "12"});
+  EXPECT_EQ(wide.exit_code, 0) << wide.err;
+  EXPECT_EQ(wide.out, all);
+  const auto any = echo(text, {"--max-gap", "0"});
+  EXPECT_EQ(any.exit_code, 0) << any.err;
+  EXPECT_EQ(any.out, all);
+  const auto skip = echo(text, {"--skip-bad-rows"});
+  EXPECT_EQ(skip.exit_code, 3);
+  EXPECT_EQ(skip.out, "t,x,y\n0,1,2\n1,3,4\n");
+  EXPECT_NE(skip.err.find(":4: column 't': 13 comes 12 after"), std::string::npos) << skip.err;
+  const auto negative = echo(text, {"--max-gap", "-1"});
+  EXPECT_EQ(negative.exit_code, 2);
 }
 
 // ---- --skip-bad-rows ------------------------------------------------------------------------
