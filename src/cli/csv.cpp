@@ -20,7 +20,6 @@ namespace dremcli {
 
 namespace {
 
-constexpr std::size_t initial_read_buffer = std::size_t{1} << 20;
 constexpr std::size_t max_record = std::size_t{64} << 20;
 constexpr std::size_t write_buffer = std::size_t{256} << 10;
 
@@ -50,7 +49,7 @@ std::string errno_text(int err) {
 // ---------------------------------------------------------------------------------------------
 // CsvReader
 
-CsvReader::CsvReader(const std::string& path) {
+CsvReader::CsvReader(const std::string& path, std::size_t buffer_bytes) {
   if (path == "-") {
     name_ = "<stdin>";
     fd_ = STDIN_FILENO;
@@ -71,7 +70,7 @@ CsvReader::CsvReader(const std::string& path) {
       ::posix_fadvise(fd_, 0, 0, POSIX_FADV_SEQUENTIAL);
     }
   }
-  cap_ = initial_read_buffer;
+  cap_ = buffer_bytes > 0 ? buffer_bytes : 1;
   buf_ = std::make_unique<char[]>(cap_);
 }
 
@@ -282,7 +281,8 @@ void CsvReader::select(std::span<const std::string> columns) {
     if (found == header_.size()) {
       std::string have;
       for (std::size_t i = 0; i < header_.size() && i < 12; ++i) {
-        have += (i ? ", " : "") + header_[i];
+        const std::string q = quote_field(header_[i]);        // escaped, cut short
+        have += (i ? ", " : "") + q.substr(1, q.size() - 2);  // without the quotes
       }
       if (header_.size() > 12) have += ", ...";
       throw DataError(name_ + ":" + std::to_string(record_line_) + ": missing column '" + name +

@@ -30,7 +30,9 @@ namespace dremcli {
 class CsvReader {
  public:
   // Opens path ("-" = standard input). A file that cannot be opened is a UsageError.
-  explicit CsvReader(const std::string& path);
+  // buffer_bytes: the read buffer's initial size (the fuzz target and tests use a small one to
+  // reach the refill and growth paths with small inputs).
+  explicit CsvReader(const std::string& path, std::size_t buffer_bytes = std::size_t{1} << 20);
   ~CsvReader();
   CsvReader(const CsvReader&) = delete;
   CsvReader& operator=(const CsvReader&) = delete;

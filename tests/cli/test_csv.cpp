@@ -74,7 +74,7 @@ TEST(CliCsvReader, bad_rows_are_reported_with_their_line_and_reading_goes_on) {
             (std::vector<std::string>{
                 "3: column 'a': 'x' is not a number", "5: row has 1 field, the header has 2",
                 "6: column 'a': '+-1' is not a number", "7: row has 3 fields, the header has 2",
-                "9: column 'a': '7\n8' is not a number"}));
+                "9: column 'a': '7\\x0a8' is not a number"}));
 }
 
 TEST(CliCsvReader, long_fields_are_cut_short_in_messages) {

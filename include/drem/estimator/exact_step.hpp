@@ -6,6 +6,7 @@
 // b is formed as phi_1(-x) gamma h Delta / s^2 with x = k h when x < 1, so it stays finite and
 // accurate as Delta -> 0 (SPEC 1.3), and as -expm1(-x) / Delta otherwise, which is finite however
 // large Delta is (x = inf gives c = 0, b = 1/Delta). No Euler step: gamma Delta^2 h reaches 1e20.
+// A |Delta| so small that b overflows (below about 1 / max, in the subnormal range) takes no step.
 //
 // Normalisation: s is the running peak of |Delta| (forgotten at rate `peak_decay`, 1/s), so
 // k = gamma (Delta/s)^2 lies in [0, gamma] whatever the scale of Delta: multiplying every Delta by
@@ -38,12 +39,16 @@ ScalarStep<S> exact_step(S gamma, S delta, S scale, S h) {
     const S em1 = std::expm1(-x);
     st.c = S(1) + em1;
     st.one_minus_c = -em1;
-    st.b = (x > S(0) ? -em1 / x : S(1)) * gamma * h * (r / scale);
+    // Divided by the scale last: r / scale alone overflows when the scale is subnormal.
+    st.b = (x > S(0) ? -em1 / x : S(1)) * gamma * h * r / scale;
   } else {
     st.c = std::exp(-x);
     st.one_minus_c = S(1) - st.c;
     st.b = st.one_minus_c / delta;
   }
+  // b ~ (1 - c) / Delta is not representable when |Delta| is below about 1 / max (subnormal):
+  // such a sample counts as no excitation (no step), as Delta = 0 does.
+  if (!std::isfinite(st.b)) return ScalarStep<S>{};
   return st;
 }
 

@@ -283,7 +283,7 @@ class Estimator {
     const S th3 = projected(x(2));
     const S wp = std::sqrt(th3);
     est_.omega0 = std::sqrt(std::abs(x(2)));
-    est_.A = std::sqrt(x(0) * x(0) + x(1) * x(1) / (kappa * kappa * th3));
+    est_.A = std::hypot(x(0), x(1) / (kappa * wp));  // no overflow of the squares
     constexpr Time two_pi = Time(2) * std::numbers::pi_v<Time>;
     const Time psi = Time(std::atan2(x(0), x(1) / (kappa * wp)));  // w0 t_k^n + phi
     const Time raw = psi - Time(wp) * (anchor_tau_ + reg_.tau_since_anchor());
