@@ -112,7 +112,7 @@ class FiniteTime {
     for (Eigen::Index i = 0; i < xi_.size(); ++i) {
       if (i == 0 || cfg_.gamma(i) != cfg_.gamma(i - 1))
         st = exact_step(cfg_.gamma(i), delta, scale, h);
-      // xi <- c xi + b Z as the increment b Z - (1 - c) xi added with TwoSum into xi + xi_lo:
+      // xi <- c xi + b Z as the increment b Z - (1 - c) xi added compensated into xi + xi_lo:
       // a slow gain (k h ~ 1e-3) would otherwise stall xi within eps / (k h) of its value.
       compensated_add(xi_(i), xi_lo_(i), st.b * z(i) - st.one_minus_c * xi_(i));
       // 1 - w is carried by the same recursion as xi / theta, m <- c m + (1 - c) with 1 - c

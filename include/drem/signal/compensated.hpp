@@ -3,24 +3,26 @@
 // A filter sampled fast against its time constant moves by a small increment each step
 // (|l h| = 5e-4 for l = 50 at 100 kHz). Adding that increment in plain floating point loses its
 // low bits every step and the error piles up over the filter's memory, to eps / (l h) of the
-// state: 1e-4 in float. Each add() here takes the exact rounding error of hi + inc (TwoSum,
-// exact in IEEE arithmetic) into lo and renormalises (|lo| <= ulp(hi) / 2), so the state stays
-// accurate to about eps of itself however many steps it takes.
+// state: 1e-4 in float. Each add() here carries the low part lo along: t = inc + lo, then
+// hi + t by Fast2Sum (s = hi + t, lo = t - (s - hi)), which is the exact rounding error of hi + t
+// whenever |hi| >= |t|, the case of a state moving by small increments; when |t| > |hi| (a state
+// crossing zero, the first steps from a zero state) the pair loses at most about one rounding of
+// the new, small, state. So the state stays accurate to about eps of itself however many steps it
+// takes, with |lo| about ulp(hi) / 2 or less. Four operations per entry (Kahan's compensated
+// summation) where TwoSum and a renormalisation take ten for the same accuracy on such sums.
 #pragma once
 
 #include "drem/common.hpp"
 
 namespace dremlib {
 
-/// hi + lo <- hi + lo + inc for one scalar pair (TwoSum, then renormalised).
+/// hi + lo <- hi + lo + inc for one scalar pair (Kahan: the low part rides on the increment).
 template <typename S>
 inline void compensated_add(S& hi, S& lo, S inc) {
-  const S sum = hi + inc;
-  const S bv = sum - hi;
-  const S err = ((hi - (sum - bv)) + (inc - bv)) + lo;
-  const S h = sum + err;
-  lo = err - (h - sum);
-  hi = h;
+  const S t = inc + lo;
+  const S s = hi + t;
+  lo = t - (s - hi);
+  hi = s;
 }
 
 template <typename M>
@@ -39,14 +41,19 @@ class Compensated {
     lo_.setZero(x.rows(), x.cols());
   }
 
-  /// hi + lo <- hi + lo + inc, entry by entry.
+  /// hi + lo <- hi + lo + inc, entry by entry (compensated_add on whole arrays, so that it
+  /// vectorises; inc may be an expression of value(): it is evaluated first).
   template <typename D>
   void add(const Eigen::MatrixBase<D>& inc) {
-    for (Eigen::Index c = 0; c < hi_.cols(); ++c) {
-      for (Eigen::Index r = 0; r < hi_.rows(); ++r) {
-        compensated_add(hi_(r, c), lo_(r, c), Scalar(inc(r, c)));
-      }
-    }
+    const M t = inc + lo_;
+    const M s = hi_ + t;
+    lo_ = t - (s - hi_);
+    hi_ = s;
+  }
+
+  /// The same for the one entry (r, c).
+  void add_at(Eigen::Index r, Eigen::Index c, Scalar inc) {
+    compensated_add(hi_(r, c), lo_(r, c), inc);
   }
 
   /// The value rounded to Scalar (hi; |lo| is below half an ulp of it).

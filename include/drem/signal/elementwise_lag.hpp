@@ -25,7 +25,6 @@ class ElementwiseLag {
       : a_(a), b_(b), hold_(hold) {
     x_.set(Value::Zero(rows, cols));
     v_.setZero(rows, cols);
-    inc_.setZero(rows, cols);
   }
 
   /// Zero state; v0 is the input at the first sample.
@@ -45,8 +44,7 @@ class ElementwiseLag {
       c_ = LagStep<S>::make(a_, b_, h, hold_);
       decay_m1_ = std::expm1(-a_ * h);
     }
-    inc_ = decay_m1_ * x_.value() + c_.now * v_ + c_.next * v;
-    x_.add(inc_);
+    x_.add(decay_m1_ * x_.value() + c_.now * v_ + c_.next * v);
     v_ = v;
     return x_.value();
   }
@@ -61,7 +59,7 @@ class ElementwiseLag {
   LagStep<S> c_;
   S decay_m1_ = S(0);
   Compensated<Value> x_;
-  Value v_, inc_;
+  Value v_;
 };
 
 }  // namespace dremlib

@@ -185,8 +185,9 @@ class FiniteTimeDrem {
  private:
   template <typename DP, typename DY>
   void form(const Eigen::MatrixBase<DP>& phi, const Eigen::MatrixBase<DY>& y) {
-    m_.noalias() = phi.transpose().lazyProduct(phi);
-    n_.noalias() = phi.transpose().lazyProduct(y);
+    Vector<S, 9> packed;  // the upper triangle of M, then N
+    packed_products(phi, y, packed);
+    unpack_products(packed, m_, n_);
   }
   void mix_now() {
     if (!equilibrated_) {
