@@ -5,7 +5,8 @@ drem_add_test(drem_core_tests
   test_scalar_estimators.cpp
   test_kreisselmeier.cpp
   test_properties.cpp
-  test_step_clock.cpp)
+  test_step_clock.cpp
+  test_lag_chain_holds.cpp)
 
 # The real-time discipline: no heap allocation in any update() (operator new is counted).
 drem_add_test(drem_no_allocation_tests test_no_allocation.cpp)

@@ -7,10 +7,12 @@
 //   p^j/(p+l)^k = ((p+l) - l)^j / (p+l)^k = sum_{m=0}^{j} C(j,m) (-l)^{j-m} x_{k-m},  x_0 = v.
 //
 // So 1/(p+l) = x_1, l/(p+l) = l x_1, p/(p+l) = v - l x_1 (SPEC 1.4), p^2/(p+l)^2 = v - 2 l x_1 +
-// l^2 x_2. The same chain filters C channels at once (a vector signal such as i_alpha, i_beta).
-// Filters start from zero state unless reset() says otherwise. States are stepped in increment
-// form into a compensated sum (see state_space_filter.hpp), so float keeps the filters' gains at
-// high sampling rates.
+// l^2 x_2. The same chain filters C channels at once (a vector signal such as i_alpha, i_beta, or
+// several signals filtered by the same l), each channel with its own hold: one exponential of the
+// augmented system gives the coefficients of both holds (discretization.hpp), and each channel
+// takes the column of its hold. Filters start from zero state unless reset() says otherwise. States
+// are stepped in increment form into a compensated sum (see state_space_filter.hpp), so float keeps
+// the filters' gains at high sampling rates.
 #pragma once
 
 #include <array>
@@ -27,20 +29,25 @@ class LagChain {
  public:
   using States = Eigen::Matrix<S, K, C>;  // row i-1 holds x_i for every channel
   using Signal = Vector<S, C>;
+  using Holds = std::array<Hold, C>;
 
   LagChain() = default;
 
-  /// Filter constant l > 0 (checked by the model that builds the chain).
-  LagChain(S l, Hold hold) : l_(l) {
+  /// Filter constant l > 0 (checked by the model that builds the chain), one hold for all.
+  LagChain(S l, Hold hold) : LagChain(l, same(hold)) {}
+
+  /// Filter constant l > 0, holds[ch] the hold of channel ch.
+  LagChain(S l, const Holds& holds) : l_(l) {
     Matrix<S, K, K> a = Matrix<S, K, K>::Zero();
     for (int i = 0; i < K; ++i) {
       a(i, i) = -l;
       if (i > 0) a(i, i - 1) = S(1);
     }
-    Matrix<S, K, 1> b = Matrix<S, K, 1>::Zero();
-    b(0) = S(1);
-    std::array<Hold, 1> holds{hold};
-    disc_ = Discretization<S, K, 1>(a, b, holds);
+    Matrix<S, K, 2> b = Matrix<S, K, 2>::Zero();
+    b(0, 0) = b(0, 1) = S(1);
+    // Input 0 zero-order, input 1 first-order: the same chain, both holds' coefficients.
+    disc_ = Discretization<S, K, 2>(a, b, {Hold::zero_order, Hold::first_order});
+    for (int ch = 0; ch < C; ++ch) first_order_[ch] = holds[ch] == Hold::first_order;
     x_.set(States::Zero());
     v_.setZero();
   }
@@ -59,10 +66,17 @@ class LagChain {
 
   /// Advances by h to the sample v.
   void step(const Signal& v, S h) {
-    disc_.prepare(h);
+    if (h != disc_.step_length()) {
+      disc_.prepare(h);
+      for (int ch = 0; ch < C; ++ch) {
+        const int j = first_order_[ch] ? 1 : 0;
+        now_.col(ch) = disc_.now().col(j);
+        next_.col(ch) = disc_.next().col(j);
+      }
+    }
     inc_.noalias() = disc_.ad_minus_identity() * x_.value();
-    inc_.noalias() += disc_.now() * v_.transpose();
-    inc_.noalias() += disc_.next() * v.transpose();
+    inc_.noalias() += now_ * v_.asDiagonal();
+    inc_.noalias() += next_ * v.asDiagonal();
     x_.add(inc_);
     v_ = v;
   }
@@ -72,13 +86,11 @@ class LagChain {
   /// (Keeps an ever-growing input such as a rotor angle small without disturbing its derivatives.)
   void shift(int ch, S c) {
     v_(ch) -= c;
-    States delta = States::Zero();
     S s = c;
     for (int r = 0; r < K; ++r) {
       s /= l_;
-      delta(r, ch) = -s;
+      x_.add_at(r, ch, -s);
     }
-    x_.add(delta);
   }
 
   /// p^j/(p+l)^k of the input at the current sample, 0 <= j <= k <= K.
@@ -92,20 +104,38 @@ class LagChain {
     }
     return y;
   }
+  /// The same for channel ch alone.
+  S output(int j, int k, int ch) const {
+    S y = S(0);
+    S binom = S(1);
+    for (int m = 0; m <= j; ++m) {
+      y += binom * ipow(-l_, j - m) * state(k - m, ch);
+      binom = binom * S(j - m) / S(m + 1);
+    }
+    return y;
+  }
 
   /// x_i = 1/(p+l)^i of the input at the current sample (x_0 is the input itself).
   Signal state(int i) const { return i == 0 ? v_ : Signal(x_.value().row(i - 1).transpose()); }
+  S state(int i, int ch) const { return i == 0 ? v_(ch) : x_.value()(i - 1, ch); }
   const States& states() const { return x_.value(); }
   S constant() const { return l_; }
 
  private:
+  static Holds same(Hold h) {
+    Holds holds{};
+    holds.fill(h);
+    return holds;
+  }
   static S ipow(S x, int e) {
     S r = S(1);
     for (int i = 0; i < e; ++i) r *= x;
     return r;
   }
   S l_ = S(1);
-  Discretization<S, K, 1> disc_;
+  Discretization<S, K, 2> disc_;
+  std::array<bool, C> first_order_{};
+  States now_ = States::Zero(), next_ = States::Zero();  // per channel, for its hold
   Compensated<States> x_;
   Signal v_ = Signal::Zero();
   States inc_ = States::Zero();

@@ -11,8 +11,8 @@
 // see finite_time_drem.hpp.
 //
 // Filters (signal/lag_chain.hpp, stepped in increment form into compensated states): per beta one
-// chain 1/(p+beta), 1/(p+beta)^2 on the two channels (theta, 1) and one on T, each step the exact
-// solution for the declared hold (first-order by default for theta and T, SPEC 4.5),
+// chain 1/(p+beta), 1/(p+beta)^2 on the three channels (theta, 1, T), each step the exact
+// solution for each channel's declared hold (first-order by default for theta and T, SPEC 4.5),
 // p^j/(p+beta)^2 formed from the chain states without a numeric derivative. Initial state: the
 // machine at rest before the first sample (theta constant, T = 0, the step 1(t) starting at the
 // first sample), which makes the regression exact from the first sample when the rotor starts at
@@ -83,10 +83,8 @@ class Estimator {
       : cfg_(cfg), problems_(cfg.validate(keys)) {
     if (!problems_.ok()) return;
     k_ = cfg_.betas.size();
-    for (int b = 0; b < k_; ++b) {
-      angle_chain_[b] = LagChain<S, 2, 2>(cfg_.betas[b], cfg_.theta_hold);
-      torque_chain_[b] = LagChain<S, 2, 1>(cfg_.betas[b], cfg_.torque_hold);
-    }
+    const Hold th = cfg_.theta_hold;
+    for (int b = 0; b < k_; ++b) chain_[b] = Chain(cfg_.betas[b], {th, th, cfg_.torque_hold});
     drem_ = FiniteTimeDrem<S, MaxBetas>(cfg_.drem);
     start_after_ = cfg_.drem.start_time(cfg_.betas.smallest());
     phi_.setZero(k_, 3);
@@ -119,7 +117,11 @@ class Estimator {
     origin_ = t;
   }
 
-  const Estimate<S>& update(const Sample<S>& s) {
+  const Estimate<S>& update(const Sample<S>& s) { return update(s, S(-1)); }
+
+  /// The same with the step h of this sample already taken out of the stamps by a StepClock on
+  /// the same time stamps (the PMSM model's, so that it is computed once); h <= 0: computed here.
+  const Estimate<S>& update(const Sample<S>& s, S h_given) {
     if (!problems_.ok()) {
       est_.status = SampleStatus::invalid_config;
       return est_;
@@ -133,14 +135,12 @@ class Estimator {
     }
     const double dt = s.t - t_prev_;
     if (!(dt > 0.0)) return reject(SampleStatus::rejected_time);
-    const S h = clock_.step(t_prev_, s.t);
+    const S h = h_given > S(0) ? h_given : clock_.step(t_prev_, s.t);
 
     // The chain is relative to theta_{k-1}: its input goes from 0 to the increment.
     const S d = angle_.next(s.theta);
-    for (int b = 0; b < k_; ++b) {
-      angle_chain_[b].step(typename LagChain<S, 2, 2>::Signal(d, S(1)), h);
-      torque_chain_[b].step(typename LagChain<S, 2, 1>::Signal(s.torque), h);
-    }
+    const typename Chain::Signal v(d, S(1), s.torque);
+    for (int b = 0; b < k_; ++b) chain_[b].step(v, h);
     rereference(d);
     t_prev_ = s.t;
     form_rows(s.t);
@@ -169,8 +169,7 @@ class Estimator {
     for (int b = 0; b < k_; ++b) {
       // At rest before the first sample: theta constant (relative to itself 0, steady state 0),
       // no torque, and the step 1(t) starting now.
-      angle_chain_[b].reset(typename LagChain<S, 2, 2>::Signal(S(0), S(1)));
-      torque_chain_[b].reset(typename LagChain<S, 2, 1>::Signal(s.torque));
+      chain_[b].reset(typename Chain::Signal(S(0), S(1), s.torque));
     }
     form_rows(s.t);
     drem_.first(phi_, psi_);
@@ -186,7 +185,7 @@ class Estimator {
   // Subtracts the constant c from every chain's angle channel: the steady state of a constant c is
   // (c / beta, c / beta^2), so the outputs p/(p+beta)^2 and p^2/(p+beta)^2 do not change.
   void rereference(S c) {
-    for (int b = 0; b < k_; ++b) angle_chain_[b].shift(0, c);
+    for (int b = 0; b < k_; ++b) chain_[b].shift(0, c);
   }
 
   bool active(double t) const { return !deferred_ && t - origin_ >= double(start_after_); }
@@ -194,11 +193,11 @@ class Estimator {
   void form_rows(double t) {
     const S mu = active(t) ? cfg_.drem.mu : S(0);
     for (int b = 0; b < k_; ++b) {
-      const auto& ch = angle_chain_[b];
-      phi_(b, 0) = mu * ch.output(2, 2)(0);  // p^2/(p+beta)^2 [theta]
-      phi_(b, 1) = mu * ch.output(1, 2)(0);  // p/(p+beta)^2 [theta]
-      phi_(b, 2) = mu * ch.state(2)(1);      // 1/(p+beta)^2 [1]
-      psi_(b) = mu * torque_chain_[b].state(2)(0);
+      const auto& ch = chain_[b];
+      phi_(b, 0) = mu * ch.output(2, 2, 0);  // p^2/(p+beta)^2 [theta]
+      phi_(b, 1) = mu * ch.output(1, 2, 0);  // p/(p+beta)^2 [theta]
+      phi_(b, 2) = mu * ch.state(2, 1);      // 1/(p+beta)^2 [1]
+      psi_(b) = mu * ch.state(2, 2);         // 1/(p+beta)^2 [T]
     }
   }
 
@@ -219,8 +218,8 @@ class Estimator {
   Config cfg_;
   Problems problems_;
   int k_ = 0;
-  LagChain<S, 2, 2> angle_chain_[MaxBetas];
-  LagChain<S, 2, 1> torque_chain_[MaxBetas];
+  using Chain = LagChain<S, 2, 3>;  // channels (theta relative to the last sample, 1, T)
+  Chain chain_[MaxBetas];
   FiniteTimeDrem<S, MaxBetas> drem_;
   AngleIncrement<S> angle_;
   Rows phi_;

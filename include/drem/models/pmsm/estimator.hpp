@@ -124,20 +124,22 @@ class Estimator {
     const Two i(s.i_alpha, s.i_beta);
     const Two u(s.u_alpha, s.u_beta);
     SampleStatus status = SampleStatus::accepted;
+    S h = S(-1);
     if (!started_) {
       started_ = true;
       t_first_ = s.t;
       stage1_.first(i, u, c, mu1(s.t));
       status = SampleStatus::first;
     } else {
-      stage1_.step(i, u, c, mu1(s.t), clock_.step(t_prev_, s.t));
+      h = clock_.step(t_prev_, s.t);
+      stage1_.step(i, u, c, mu1(s.t), h);
     }
     t_prev_ = s.t;
     if (!per_unit() && std::isnan(stage1_converged_at_) && stage1_.drem().converged()) {
       stage1_converged_at_ = s.t;
       if (!cfg_.stage2.drem.start) stage2_.set_origin(s.t);
     }
-    stage2_.update({s.t, s.theta, torque(i, c)});
+    stage2_.update({s.t, s.theta, torque(i, c)}, h);  // the same stamps: the same step
     publish(s.t, status);
     return est_;
   }
@@ -201,7 +203,7 @@ class Estimator {
   Stage1<S, MaxAlphas> stage1_;
   Mechanical stage2_;
   Estimate<S> est_;
-  StepClock<S> clock_;  // the same steps as stage 2's (mechanical/estimator.hpp)
+  StepClock<S> clock_;  // the steps of both stages (stage 2 takes them from here)
   double t_first_ = 0.0;
   double t_prev_ = 0.0;
   double stage1_converged_at_ = 0.0;

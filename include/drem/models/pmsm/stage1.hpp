@@ -44,17 +44,15 @@ class Stage1 {
   using Rows = Matrix<S, Eigen::Dynamic, 3, MaxRows, 3>;
   using Column = Vector<S, Eigen::Dynamic, MaxRows>;
   using Stack = Matrix<S, Eigen::Dynamic, 4, MaxRows, 4>;  // [Phi | Psi]
-  using Lag = LagChain<S, 1, 2>;                           // 1/(p+alpha) on both axes
+  // 1/(p+alpha) of (i_alpha, i_beta, cos, sin, u_alpha, u_beta): one chain per alpha, one
+  // exponential for all six channels, each with its own hold.
+  using Lag = LagChain<S, 1, 6>;
 
   Stage1() = default;
   /// The configuration is assumed valid (Config::validate() of the model checks it).
   explicit Stage1(const Config& cfg) : cfg_(cfg), k_(cfg.alphas.size()) {
-    for (int a = 0; a < k_; ++a) {
-      const S alpha = cfg_.alphas[a];
-      u_[a] = Lag(alpha, cfg_.voltage_hold);
-      i_[a] = Lag(alpha, cfg_.current_hold);
-      c_[a] = Lag(alpha, cfg_.angle_hold);
-    }
+    const Hold ih = cfg_.current_hold, ch = cfg_.angle_hold, vh = cfg_.voltage_hold;
+    for (int a = 0; a < k_; ++a) lag_[a] = Lag(cfg_.alphas[a], {ih, ih, ch, ch, vh, vh});
     const S pf = cfg_.post_filter;
     post_ = ElementwiseLag<S, Eigen::Dynamic, 4, MaxRows, 4>(pf, pf, Hold::first_order, 2 * k_, 4);
     drem_ = mechanical::FiniteTimeDrem<S, MaxRows>(cfg_.drem);
@@ -71,9 +69,10 @@ class Stage1 {
   /// The first sample: current i, voltage u, C(theta); mu the data gate at this instant.
   void first(const Two& i, const Two& u, const Two& c, S mu) {
     for (int a = 0; a < k_; ++a) {
-      u_[a].reset(u);
-      i_[a].reset(i);
-      c_[a].reset(typename Lag::States(c.transpose() / cfg_.alphas[a]), c);
+      typename Lag::States x0 = Lag::States::Zero();
+      x0(0, 2) = c(0) / cfg_.alphas[a];
+      x0(0, 3) = c(1) / cfg_.alphas[a];
+      lag_[a].reset(x0, signal(i, u, c));
     }
     form(mu);
     post_.reset(stack_);
@@ -83,11 +82,8 @@ class Stage1 {
 
   /// One step of length h to the new sample. Returns false when the estimator refused the step.
   bool step(const Two& i, const Two& u, const Two& c, S mu, S h) {
-    for (int a = 0; a < k_; ++a) {
-      u_[a].step(u, h);
-      i_[a].step(i, h);
-      c_[a].step(c, h);
-    }
+    const typename Lag::Signal v = signal(i, u, c);
+    for (int a = 0; a < k_; ++a) lag_[a].step(v, h);
     form(mu);
     if (cfg_.post_filter > S(0)) post_.step(stack_, h);
     split();
@@ -105,19 +101,22 @@ class Stage1 {
   S slowest_pole() const { return slowest_; }
 
  private:
+  static typename Lag::Signal signal(const Two& i, const Two& u, const Two& c) {
+    typename Lag::Signal v;
+    v << i(0), i(1), c(0), c(1), u(0), u(1);
+    return v;
+  }
   void form(S mu) {
     for (int a = 0; a < k_; ++a) {
       const S alpha = cfg_.alphas[a];
-      const Two xi = i_[a].state(1);
-      const Two xc = c_[a].state(1);
-      const Two iv = i_[a].state(0);
-      const Two cv = c_[a].state(0);
+      const Lag& lag = lag_[a];
       for (int ch = 0; ch < 2; ++ch) {
         const int r = 2 * a + ch;
-        stack_(r, 0) = mu * xi(ch);                     // 1/(p+alpha)[i]
-        stack_(r, 1) = mu * (iv(ch) - alpha * xi(ch));  // p/(p+alpha)[i]
-        stack_(r, 2) = mu * (cv(ch) - alpha * xc(ch));  // p/(p+alpha)[C(theta)]
-        stack_(r, 3) = mu * u_[a].state(1)(ch);         // 1/(p+alpha)[u]
+        const S xi = lag.state(1, ch), xc = lag.state(1, 2 + ch);
+        stack_(r, 0) = mu * xi;                                   // 1/(p+alpha)[i]
+        stack_(r, 1) = mu * (lag.state(0, ch) - alpha * xi);      // p/(p+alpha)[i]
+        stack_(r, 2) = mu * (lag.state(0, 2 + ch) - alpha * xc);  // p/(p+alpha)[C(theta)]
+        stack_(r, 3) = mu * lag.state(1, 4 + ch);                 // 1/(p+alpha)[u]
       }
     }
   }
@@ -129,7 +128,7 @@ class Stage1 {
 
   Config cfg_;
   int k_ = 0;
-  Lag u_[MaxAlphas], i_[MaxAlphas], c_[MaxAlphas];
+  Lag lag_[MaxAlphas];
   ElementwiseLag<S, Eigen::Dynamic, 4, MaxRows, 4> post_;
   mechanical::FiniteTimeDrem<S, MaxRows> drem_;
   Stack stack_;
