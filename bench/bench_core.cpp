@@ -29,6 +29,7 @@ void run_model(benchmark::State& state) {
 }
 BENCHMARK(run_model<dremlib::bench::PmsmUpdate<double>>)->Name("pmsm_update/double");
 BENCHMARK(run_model<dremlib::bench::PmsmUpdate<float>>)->Name("pmsm_update/float");
+BENCHMARK(run_model<dremlib::bench::PmsmUpdate<double, false>>)->Name("pmsm_update_defaults/double");
 BENCHMARK(run_model<dremlib::bench::ChirpUpdate<double>>)->Name("chirp_update/double");
 BENCHMARK(run_model<dremlib::bench::ChirpUpdate<float>>)->Name("chirp_update/float");
 BENCHMARK(run_model<dremlib::bench::TimevaryingUpdate<double>>)->Name("timevarying_update/double");

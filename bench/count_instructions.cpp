@@ -33,6 +33,7 @@ constexpr Entry kWorkloads[] = {
     {"generic_drem_p3/float", run<GenericDremP3<float>>},
     {"pmsm_update/double", run_model<PmsmUpdate<double>>},
     {"pmsm_update/float", run_model<PmsmUpdate<float>>},
+    {"pmsm_update_defaults/double", run_model<PmsmUpdate<double, false>>},
     {"chirp_update/double", run_model<ChirpUpdate<double>>},
     {"chirp_update/float", run_model<ChirpUpdate<float>>},
     {"timevarying_update/double", run_model<TimevaryingUpdate<double>>},

@@ -64,7 +64,8 @@ class Replay {
 
 /// pmsm_update: both stages with the paper's settings (Config::paper()) on the paper's noisy drive
 /// at 100 kHz (SPEC 4.4); warm-up to 0.41 s (stage 2 starts at 0.4 s), replay of [0.41, 0.45).
-template <typename S>
+/// Paper = false: the defaults (Config{}, what `drem estimate pmsm` runs) on the same samples.
+template <typename S, bool Paper = true>
 class PmsmUpdate {
  public:
   PmsmUpdate() : est_(make_config()) {
@@ -88,7 +89,11 @@ class PmsmUpdate {
 
  private:
   static pmsm::Config<S> make_config() {
-    return pmsm::Config<S>::paper(sim::DriveConfig::paper().motor.pole_pairs);
+    const int np = sim::DriveConfig::paper().motor.pole_pairs;
+    if (Paper) return pmsm::Config<S>::paper(np);
+    pmsm::Config<S> c;  // the defaults, which `drem estimate pmsm` uses
+    c.pole_pairs = np;
+    return c;
   }
   pmsm::Estimator<S> est_;
   Replay<pmsm::Sample<S>> replay_;
