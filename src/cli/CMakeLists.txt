@@ -9,6 +9,7 @@ pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET GLOBAL matio)  # MATLAB .mat in
 # The framework (config, CSV streams, the estimate and simulate pipelines), without adapters:
 # the drem command and the unit tests under tests/cli both link it.
 add_library(drem_cli_core STATIC
+  background_reader.cpp
   background_writer.cpp
   config.cpp
   csv.cpp

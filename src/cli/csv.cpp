@@ -67,6 +67,7 @@ CsvReader::CsvReader(const std::string& path, std::size_t buffer_bytes) {
     }
     if (S_ISREG(st.st_mode)) {
       size_ = static_cast<std::uint64_t>(st.st_size);
+      regular_ = true;
       ::posix_fadvise(fd_, 0, 0, POSIX_FADV_SEQUENTIAL);
     }
   }

@@ -66,6 +66,8 @@ class CsvReader {
   // For progress: bytes consumed so far, and the input's size (0 when unknown, e.g. a pipe).
   std::uint64_t bytes_read() const { return consumed_base_ + pos_; }
   std::uint64_t size() const { return size_; }
+  // Whether the input is a regular file (its reads never wait for a writer).
+  bool regular_file() const { return regular_; }
 
  private:
   bool next_record();
@@ -80,6 +82,7 @@ class CsvReader {
   bool eof_ = false;
   bool interrupted_ = false;  // a stop signal arrived while waiting for input
   std::uint64_t size_ = 0;
+  bool regular_ = false;
 
   std::unique_ptr<char[]> buf_;
   std::size_t cap_ = 0;

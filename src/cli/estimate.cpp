@@ -2,7 +2,9 @@
 
 #include <cstdio>
 #include <string>
+#include <type_traits>
 
+#include "background_reader.hpp"
 #include "background_writer.hpp"
 #include "csv.hpp"
 #include "errors.hpp"
@@ -29,15 +31,12 @@ toml::table build_config(const std::optional<std::string>& file,
 
 namespace {
 
-// Steps 3 and 4 of run_estimate on an opened input (CsvReader or MatReader).
+// Step 4 of run_estimate: the rows of `reader` (a CsvReader, a BackgroundCsvReader or a
+// MatReader, header read) through the model to `writer` (header written).
 template <class Reader>
-int stream(Reader& reader, CsvWriter& writer, Model* model,
-           const std::vector<std::string>& in_columns, const std::vector<std::string>& out_columns,
-           const EstimateOptions& options) {
-  // 3. Header.
-  reader.read_header();
-  reader.select(in_columns);
-  writer.write_header(out_columns);
+int rows_through(Reader& reader, CsvWriter& writer, Model* model,
+                 const std::vector<std::string>& in_columns,
+                 const std::vector<std::string>& out_columns, const EstimateOptions& options) {
   BackgroundCsvWriter rows_out(writer, out_columns.size());
   // Before waiting for input, hand the rows so far to the writer, which writes them at once.
   reader.on_refill([&rows_out] { rows_out.submit(); });
@@ -46,7 +45,6 @@ int stream(Reader& reader, CsvWriter& writer, Model* model,
     writer.flush();  // the header, when no row was written
   };
 
-  // 4. Rows.
   std::vector<double> in(in_columns.size());
   std::vector<double> out(out_columns.size());
   const std::span<const double> model_in(in.data() + 1, in.size() - 1);
@@ -136,6 +134,26 @@ int stream(Reader& reader, CsvWriter& writer, Model* model,
                  reader.name().c_str());
   }
   return exit_ok;
+}
+
+// Steps 3 and 4 of run_estimate on an opened input (CsvReader or MatReader).
+template <class Reader>
+int stream(Reader& reader, CsvWriter& writer, Model* model,
+           const std::vector<std::string>& in_columns, const std::vector<std::string>& out_columns,
+           const EstimateOptions& options) {
+  // 3. Header.
+  reader.read_header();
+  reader.select(in_columns);
+  writer.write_header(out_columns);
+  // 4. Rows. A CSV file is parsed on a thread of its own, ahead of the model (and the output's
+  // formatting has one too), so that the three share the machine's cores.
+  if constexpr (std::is_same_v<Reader, CsvReader>) {
+    if (reader.regular_file()) {
+      BackgroundCsvReader parsed(reader, in_columns.size());
+      return rows_through(parsed, writer, model, in_columns, out_columns, options);
+    }
+  }
+  return rows_through(reader, writer, model, in_columns, out_columns, options);
 }
 
 // The MAT input's options: the command line's, else the config's input.mat_variable and

@@ -133,6 +133,42 @@ TEST_F(CliEstimate, reads_many_rows_across_read_buffer_boundaries) {
                                << expect.size();
 }
 
+// A regular file is parsed on a thread of its own, in blocks of a few thousand rows
+// (src/cli/background_reader.hpp); standard input is read on the main thread. Bad rows spread over
+// many blocks, and a fatal one far in, must give the same rows, warnings and message both ways.
+TEST_F(CliEstimate, a_file_parsed_ahead_gives_what_standard_input_gives_across_many_blocks) {
+  std::string text = "t,x,y\n", clean = "t,x,y\n";
+  for (int k = 0; k < 60000; ++k) {
+    const std::string good = std::to_string(k) + "," + std::to_string(k % 13) + ",1\n";
+    clean += good;
+    // 8 bad rows (k = 5, 7924, ...), skipped with --skip-bad-rows.
+    text += k % 7919 == 5 ? std::to_string(k) + ",oops," + std::to_string(k) + "\n" : good;
+  }
+  const std::string fatal = clean + "60000,1\n60001,2,3\n";  // line 60002: 2 fields
+  for (const auto& [input, skip] : {std::pair{text, true}, std::pair{fatal, false}}) {
+    const std::string in = dir.write("blocks.csv", input);
+    std::vector<std::string> file_args{"estimate", "echo", "--input", in, xy};
+    if (skip) file_args.push_back("--skip-bad-rows");
+    const auto from_file = run_drem(file_args);
+    RunOptions opt;
+    opt.stdin_data = input;
+    std::vector<std::string> pipe_args{"estimate", "echo", "--input", "-", xy};
+    if (skip) pipe_args.push_back("--skip-bad-rows");
+    const auto from_pipe = run_drem(pipe_args, opt);
+    EXPECT_EQ(from_file.exit_code, skip ? 0 : 3) << from_file.err;
+    EXPECT_EQ(from_pipe.exit_code, from_file.exit_code);
+    EXPECT_TRUE(from_file.out == from_pipe.out) << "outputs differ";
+    EXPECT_EQ(count_of(from_file.out, "\n"), skip ? 60000 - 8 + 1 : 60000 + 1);
+    // The messages are the same but for the input's name.
+    std::string err = from_pipe.err;
+    for (std::size_t at; (at = err.find("<stdin>")) != std::string::npos;) err.replace(at, 7, in);
+    EXPECT_EQ(from_file.err, err);
+    if (!skip) {
+      EXPECT_NE(from_file.err.find(in + ":60002: row has 2 fields"), std::string::npos);
+    }
+  }
+}
+
 TEST_F(CliEstimate, header_only_writes_the_header_exits_0_and_warns) {
   const auto r = echo("t,x,y\n");
   EXPECT_EQ(r.exit_code, 0);
