@@ -1,10 +1,8 @@
 #include "background_reader.hpp"
 
-#include <pthread.h>
-#include <signal.h>
-
 #include <algorithm>
-#include <initializer_list>
+
+#include "worker_thread.hpp"
 
 namespace dremcli {
 
@@ -18,13 +16,7 @@ BackgroundCsvReader::BackgroundCsvReader(CsvReader& source, std::size_t width)
     b.lines.resize(rows_per_block_);
     b.message.resize(rows_per_block_);
   }
-  // Stop signals are for the main thread, which stops the run; this thread only reads.
-  sigset_t stop, old;
-  sigemptyset(&stop);
-  for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&stop, sig);
-  pthread_sigmask(SIG_BLOCK, &stop, &old);
-  thread_ = std::thread([this] { run(); });
-  pthread_sigmask(SIG_SETMASK, &old, nullptr);
+  thread_ = start_worker_thread([this] { run(); });
 }
 
 BackgroundCsvReader::~BackgroundCsvReader() {

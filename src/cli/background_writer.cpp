@@ -1,10 +1,8 @@
 #include "background_writer.hpp"
 
-#include <pthread.h>
-#include <signal.h>
-
 #include <algorithm>
-#include <initializer_list>
+
+#include "worker_thread.hpp"
 
 namespace dremcli {
 
@@ -14,13 +12,7 @@ BackgroundCsvWriter::BackgroundCsvWriter(CsvWriter& sink, std::size_t width)
       rows_per_block_(std::max<std::size_t>(32768 / width_, 64)) {
   for (auto& b : blocks_) b.values.resize(rows_per_block_ * width_);
   cur_ = blocks_[0].values.data();
-  // Stop signals are for the main thread, which stops the run; the writer just writes.
-  sigset_t stop, old;
-  sigemptyset(&stop);
-  for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&stop, sig);
-  pthread_sigmask(SIG_BLOCK, &stop, &old);
-  thread_ = std::thread([this] { run(); });
-  pthread_sigmask(SIG_SETMASK, &old, nullptr);
+  thread_ = start_worker_thread([this] { run(); });
 }
 
 BackgroundCsvWriter::~BackgroundCsvWriter() {
