@@ -2,7 +2,7 @@
 //
 // X' = -a X + b V entry by entry, discretised exactly for the declared hold (phi_functions.hpp):
 //   X_{k+1} = X_k + expm1(-a h) X_k + now V_k + next V_{k+1},
-// in increment form into a compensated sum (compensated.hpp).
+// in increment form into a compensated sum (compensated.hpp), one pass over the entries.
 // Used for the Kreisselmeier extension (a, b = 1; regression/kreisselmeier.hpp) and for the
 // post-filter 50/(p+50) of seed 002 (a = b = 50). a >= 0 (a = 0 is an exact integrator).
 #pragma once
@@ -20,20 +20,27 @@ class ElementwiseLag {
  public:
   using Value = Matrix<S, R, C, MaxR, MaxC>;
 
-  ElementwiseLag() = default;
+  ElementwiseLag() {
+    hi_.setZero();
+    lo_.setZero();
+    v_.setZero();
+  }
   ElementwiseLag(S a, S b, Hold hold, Eigen::Index rows = R, Eigen::Index cols = C)
       : a_(a), b_(b), hold_(hold) {
-    x_.set(Value::Zero(rows, cols));
+    hi_.setZero(rows, cols);
+    lo_.setZero(rows, cols);
     v_.setZero(rows, cols);
   }
 
   /// Zero state; v0 is the input at the first sample.
   void reset(const Value& v0) {
-    x_.set(Value::Zero(v0.rows(), v0.cols()));
+    hi_.setZero(v0.rows(), v0.cols());
+    lo_.setZero(v0.rows(), v0.cols());
     v_ = v0;
   }
   void reset(const Value& x0, const Value& v0) {
-    x_.set(x0);
+    hi_ = x0;
+    lo_.setZero(x0.rows(), x0.cols());
     v_ = v0;
   }
 
@@ -44,12 +51,20 @@ class ElementwiseLag {
       c_ = LagStep<S>::make(a_, b_, h, hold_);
       decay_m1_ = std::expm1(-a_ * h);
     }
-    x_.add(decay_m1_ * x_.value() + c_.now * v_ + c_.next * v);
-    v_ = v;
-    return x_.value();
+    // One pass over the entries: the increment, its compensated add, the new input.
+    S* x = hi_.data();
+    S* lo = lo_.data();
+    S* vp = v_.data();
+    const S* vn = v.data();
+    const S d = decay_m1_, now = c_.now, next = c_.next;
+    for (Eigen::Index i = 0; i < hi_.size(); ++i) {
+      compensated_add(x[i], lo[i], d * x[i] + now * vp[i] + next * vn[i]);
+      vp[i] = vn[i];
+    }
+    return hi_;
   }
 
-  const Value& value() const { return x_.value(); }
+  const Value& value() const { return hi_; }
   const Value& input() const { return v_; }
 
  private:
@@ -58,7 +73,7 @@ class ElementwiseLag {
   S h_ = S(-1);
   LagStep<S> c_;
   S decay_m1_ = S(0);
-  Compensated<Value> x_;
+  Value hi_, lo_;  // the state as a compensated sum hi + lo (compensated.hpp)
   Value v_;
 };
 
