@@ -98,6 +98,82 @@ TEST(StateSpaceFilter, a_fixed_step_computes_one_exponential_and_a_new_h_one_mor
   EXPECT_EQ(f.discretization().exponentials(), 2u);
 }
 
+// The increment is formed from the nonzeros of [D | Gnow | Gnext] only, in row kernels of width
+// 2, 4, 8 or any, with the inputs alternating between two slots. Each step must equal the dense
+// product x + D x + Gnow v_k + Gnext v_{k+1} of the filter's own coefficients (long double),
+// for sparse and dense systems, both slot parities and a change of h (which repacks the rows).
+template <int N, int M>
+void expect_steps_equal_the_dense_product(const Eigen::Matrix<double, N, N>& a,
+                                          const Eigen::Matrix<double, N, M>& b,
+                                          const std::array<Hold, M>& holds, int nonzeros) {
+  dremlib::StateSpaceFilter<double, N, M> f(a, b, holds);
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::Matrix<double, N, 1> x0;
+  Eigen::Matrix<double, M, 1> v;
+  for (int i = 0; i < N; ++i) x0(i) = u(rng);
+  for (int j = 0; j < M; ++j) v(j) = u(rng);
+  f.reset(x0, v);
+  LVec x = x0.template cast<long double>(), vk = v.template cast<long double>();
+  for (int k = 0; k < 41; ++k) {
+    const double h = k < 20 ? 1e-3 : 0.05;
+    for (int j = 0; j < M; ++j) v(j) = u(rng);
+    const auto& got = f.step(v, h);
+    const auto& disc = f.discretization();
+    const LVec vn = v.template cast<long double>();
+    const LVec inc = disc.ad_minus_identity().template cast<long double>() * x +
+                     disc.now().template cast<long double>() * vk +
+                     disc.next().template cast<long double>() * vn;
+    x += inc;
+    vk = vn;
+    for (int i = 0; i < N; ++i) {
+      EXPECT_LT(rel_err(got(i), static_cast<double>(x(i))), 1e-14) << "step " << k << " i " << i;
+    }
+    for (int j = 0; j < M; ++j) EXPECT_EQ(f.input()(j), v(j));
+  }
+  EXPECT_EQ(f.nonzeros(), nonzeros);
+}
+
+TEST(StateSpaceFilter, sparse_steps_equal_the_dense_product_of_the_coefficients) {
+  // A seed-000 bank (l = 2, two degree-1 polynomial generators): A = diag(-l, -(l I + G^T)), one
+  // nonzero per column of B. Rows of [D | Gnow | Gnext]: z 3, q_1 3, q_2 4, q_3 3, q_4 4 = 17
+  // nonzeros of 55 (width 4).
+  Eigen::Matrix<double, 5, 5> a = Eigen::Matrix<double, 5, 5>::Zero();
+  a.diagonal().setConstant(-2.0);
+  a(2, 1) = a(4, 3) = -1.0;
+  Eigen::Matrix<double, 5, 3> b = Eigen::Matrix<double, 5, 3>::Zero();
+  b(0, 0) = 2.0;
+  b(1, 1) = b(3, 2) = 1.0;
+  expect_steps_equal_the_dense_product<5, 3>(
+      a, b, {Hold::first_order, Hold::first_order, Hold::first_order}, 17);
+  // The same with a zero-order input: its Gnext column is zero and dropped (15 nonzeros).
+  expect_steps_equal_the_dense_product<5, 3>(
+      a, b, {Hold::first_order, Hold::zero_order, Hold::first_order}, 15);
+  // Diagonal, one input per state: 3 nonzeros a row (width 4); 2 with zero order (width 2).
+  const Eigen::Matrix<double, 2, 2> d = Eigen::Vector2d(-1.0, -3.0).asDiagonal();
+  const Eigen::Matrix<double, 2, 2> id = Eigen::Matrix<double, 2, 2>::Identity();
+  expect_steps_equal_the_dense_product<2, 2>(d, id, {Hold::first_order, Hold::first_order}, 6);
+  expect_steps_equal_the_dense_product<2, 2>(d, id, {Hold::zero_order, Hold::zero_order}, 4);
+  // Dense: 3 + 2 + 2 = 7 a row (width 8), and 5 + 3 + 3 = 11 a row (the general kernel).
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::Matrix<double, 3, 3> a3;
+  Eigen::Matrix<double, 3, 2> b3;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) a3(i, j) = u(rng) - (i == j ? 2.0 : 0.0);
+    for (int j = 0; j < 2; ++j) b3(i, j) = u(rng);
+  }
+  expect_steps_equal_the_dense_product<3, 2>(a3, b3, {Hold::first_order, Hold::first_order}, 21);
+  Eigen::Matrix<double, 5, 5> a5;
+  Eigen::Matrix<double, 5, 3> b5;
+  for (int i = 0; i < 5; ++i) {
+    for (int j = 0; j < 5; ++j) a5(i, j) = u(rng) - (i == j ? 3.0 : 0.0);
+    for (int j = 0; j < 3; ++j) b5(i, j) = u(rng);
+  }
+  expect_steps_equal_the_dense_product<5, 3>(
+      a5, b5, {Hold::first_order, Hold::first_order, Hold::first_order}, 55);
+}
+
 // A ramp is represented exactly by the first-order hold, so p^j/(p+l)^k [t] must match the
 // closed forms from partial fractions to rounding, whatever the step.
 TEST(LagChain, outputs_on_a_ramp_match_closed_forms_with_first_order_hold) {

@@ -1,6 +1,8 @@
 // Mixing: det and adj by closed forms (q <= 4) and by the SVD (q > 4) against brute force.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "drem/regression/mixing.hpp"
@@ -65,6 +67,48 @@ TYPED_TEST(Mixing, fixed_size_closed_forms_agree_with_dynamic_path) {
   const Eigen::Matrix<S, 4, 4> id = adj * m / dremlib::determinant(m);
   EXPECT_TRUE(id.isIdentity(S(100) * Eigen::NumTraits<S>::epsilon()));
   expect_matches_brute_force<S>(Dyn<S>(m));
+}
+
+// A runtime-sized q x q with q <= 4 is mixed by the fixed-size closed forms on a copy
+// (mix_into): the same Delta and Z as the compile-time-sized mix, and as brute force.
+template <typename S, int K>
+void expect_runtime_size_mixes_as_fixed(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::Matrix<S, K, K> fixed;
+  Eigen::Matrix<S, K, 1> nf;
+  for (int i = 0; i < K; ++i) {
+    nf(i) = S(u(rng));
+    for (int j = 0; j < K; ++j) fixed(i, j) = S(u(rng));
+  }
+  const Dyn<S> m = fixed;
+  const Eigen::Matrix<S, Eigen::Dynamic, 1, 0, 8, 1> n = nf;
+  Eigen::Matrix<S, Eigen::Dynamic, 1, 0, 8, 1> z;
+  const S delta = dremlib::mix_into(m, n, z);
+  const auto want = dremlib::mix(fixed, nf);
+  ASSERT_EQ(z.size(), K);
+  const double e = 4.0 * dremlib::test::eps<S>();
+  EXPECT_NEAR(static_cast<double>(delta), static_cast<double>(want.delta),
+              e * std::max(1.0, std::abs(static_cast<double>(want.delta))));
+  const auto ref = m.template cast<long double>().eval();
+  const long double det_ref = dremlib::test::brute_det(ref);
+  const dremlib::test::LVec z_ref = dremlib::test::brute_adj(ref) * n.template cast<long double>();
+  EXPECT_NEAR(static_cast<double>(delta), static_cast<double>(det_ref), tol<S>(m, K));
+  for (int i = 0; i < K; ++i) {
+    EXPECT_NEAR(static_cast<double>(z(i)), static_cast<double>(want.z(i)),
+                e * std::max(1.0, std::abs(static_cast<double>(want.z(i)))));
+    EXPECT_NEAR(static_cast<double>(z(i)), static_cast<double>(z_ref(i)), 4 * tol<S>(m, K));
+  }
+}
+
+TYPED_TEST(Mixing, runtime_sized_q_up_to_4_mixes_as_the_fixed_size_closed_forms) {
+  using S = TypeParam;
+  std::mt19937_64 rng(21);
+  for (int rep = 0; rep < 10; ++rep) {
+    expect_runtime_size_mixes_as_fixed<S, 1>(rng);
+    expect_runtime_size_mixes_as_fixed<S, 2>(rng);
+    expect_runtime_size_mixes_as_fixed<S, 3>(rng);
+    expect_runtime_size_mixes_as_fixed<S, 4>(rng);
+  }
 }
 
 // Singular M: rank q-1 gives the nonzero rank-one adjugate, rank q-2 gives zero; both finite

@@ -70,6 +70,7 @@ class FiniteTime {
   using Config = FiniteTimeConfig<S, Q, MaxQ>;
   using Vec = Vector<S, Q, MaxQ>;
   using Square = Matrix<S, Q, Q, MaxQ, MaxQ>;
+  static constexpr int max_block = MaxQ;  // the largest generator block
 
   FiniteTime() = default;
   explicit FiniteTime(const Config& cfg) : cfg_(cfg), problems_(cfg.validate()) {
@@ -102,11 +103,28 @@ class FiniteTime {
         h_ = h;
         cfg_.generator.transition(h, e_);
       }
-      tmp_ = xi_ + xi_lo_;  // the compensated sum enters the generator whole
-      xi_.noalias() = e_ * tmp_;
-      xi_lo_.setZero();
-      tmp_.noalias() = e_ * prior_;
-      prior_ = tmp_;
+      // xi <- e^{G h} (xi + xi_lo) (the compensated sum enters the generator whole), prior <-
+      // e^{G h} prior. e^{G h} is block diagonal, one block per generator block: the products
+      // are taken block by block.
+      const auto& gen = cfg_.generator;
+      for (int k = 0; k < gen.blocks(); ++k) {
+        const int o = gen.block(k).offset, d = gen.block(k).dim;
+        S x[max_block], p[max_block];
+        for (int j = 0; j < d; ++j) {
+          x[j] = xi_(o + j) + xi_lo_(o + j);
+          p[j] = prior_(o + j);
+        }
+        for (int i = 0; i < d; ++i) {
+          S sx = S(0), sp = S(0);
+          for (int j = 0; j < d; ++j) {
+            sx += e_(o + i, o + j) * x[j];
+            sp += e_(o + i, o + j) * p[j];
+          }
+          xi_(o + i) = sx;
+          xi_lo_(o + i) = S(0);
+          prior_(o + i) = sp;
+        }
+      }
     }
     ScalarStep<S> st;
     for (Eigen::Index i = 0; i < xi_.size(); ++i) {

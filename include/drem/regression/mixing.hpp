@@ -4,7 +4,8 @@
 //   Delta = det(M),   Z = adj(M) N,   Z_i = Delta theta_i  (q decoupled scalar regressions).
 // Z_i is Cramer's numerator det(M with column i replaced by N) (seed 000). adj(M) is never
 // formed as Delta * M^-1, which is ill-posed exactly where Delta is near zero:
-// - q = 1..4: closed-form cofactors (no division at all);
+// - q = 1..4: closed-form cofactors (no division at all); a runtime-sized M of such a q is
+//   copied to the compile-time size first (mix_into), so the closed forms run on fixed storage;
 // - q > 4: from the singular value decomposition M = U S V^T,
 //     adj(M) = det(U) det(V) V diag(prod_{j != i} s_j) U^T,  det(M) = det(U) det(V) prod s_j,
 //   with the products formed from prefix and suffix products, so it stays finite and correct for
@@ -175,6 +176,65 @@ struct Mixed {
   Vector<S, Q, MaxQ> z;
 };
 
+namespace detail {
+
+/// Delta and Z = adj(M) N for one size, by the closed forms for q <= 4 (the SVD beyond).
+template <typename DM, typename DN, typename DZ>
+typename DM::Scalar mix_same_size(const Eigen::MatrixBase<DM>& m, const Eigen::MatrixBase<DN>& n,
+                                  Eigen::MatrixBase<DZ>& z) {
+  const typename DM::PlainObject adj = adjugate(m);
+  z.derived().noalias() = adj * n;
+  switch (m.rows()) {
+    case 1:
+      return m(0, 0);
+    case 2:
+    case 3:
+    case 4:
+      return adj.row(0).dot(m.col(0));  // first column's Laplace expansion
+    default:
+      return determinant(m);
+  }
+}
+
+/// A runtime-sized q x q (q = K <= 4) mixed as the compile-time K x K: the same closed forms on
+/// a fixed-size copy, without the runtime-sized indexing and products.
+template <int K, typename DM, typename DN, typename DZ>
+typename DM::Scalar mix_as_fixed(const Eigen::MatrixBase<DM>& m, const Eigen::MatrixBase<DN>& n,
+                                 Eigen::MatrixBase<DZ>& z) {
+  using S = typename DM::Scalar;
+  const Eigen::Matrix<S, K, K> a = m.template topLeftCorner<K, K>();
+  const Eigen::Matrix<S, K, 1> b = n.template head<K>();
+  Eigen::Matrix<S, K, 1> zk;
+  const S delta = mix_same_size(a, b, zk);
+  z.derived().resize(K);
+  for (int i = 0; i < K; ++i) z(i) = zk(i);  // element-wise: K is below a packet for small K
+  return delta;
+}
+
+}  // namespace detail
+
+/// Mixing in place: returns Delta = det(M) and sets z = adj(M) N (z is resized to q). A
+/// runtime-sized M with q <= 4 takes the fixed-size closed forms (detail::mix_as_fixed).
+template <typename DM, typename DN, typename DZ>
+typename DM::Scalar mix_into(const Eigen::MatrixBase<DM>& m, const Eigen::MatrixBase<DN>& n,
+                             Eigen::MatrixBase<DZ>& z) {
+  if constexpr (DM::RowsAtCompileTime == Eigen::Dynamic) {
+    switch (m.rows()) {
+      case 1:
+        return detail::mix_as_fixed<1>(m, n, z);
+      case 2:
+        return detail::mix_as_fixed<2>(m, n, z);
+      case 3:
+        return detail::mix_as_fixed<3>(m, n, z);
+      case 4:
+        return detail::mix_as_fixed<4>(m, n, z);
+      default:
+        break;
+    }
+  }
+  return detail::mix_same_size(m, n, z);
+}
+
 /// Mixing: Delta = det(M), Z = adj(M) N.
 template <typename DM, typename DN>
 auto mix(const Eigen::MatrixBase<DM>& m, const Eigen::MatrixBase<DN>& n) {
@@ -182,21 +242,7 @@ auto mix(const Eigen::MatrixBase<DM>& m, const Eigen::MatrixBase<DN>& n) {
   constexpr int Q = DM::RowsAtCompileTime;
   constexpr int MaxQ = DM::MaxRowsAtCompileTime;
   Mixed<S, Q, MaxQ> out;
-  const typename DM::PlainObject adj = adjugate(m);
-  out.z.noalias() = adj * n;
-  switch (m.rows()) {
-    case 1:
-      out.delta = m(0, 0);
-      break;
-    case 2:
-    case 3:
-    case 4:
-      out.delta = adj.row(0).dot(m.col(0));  // first column's Laplace expansion
-      break;
-    default:
-      out.delta = determinant(m);
-      break;
-  }
+  out.delta = mix_into(m, n, out.z);
   return out;
 }
 

@@ -199,6 +199,33 @@ TEST(TimeVaryingEstimator, kreisselmeier_equations_hold_exactly_at_every_sample)
   EXPECT_LT(worst, 1e-6);
 }
 
+TEST(TimeVaryingEstimator, square_stack_is_mixed_in_place_and_the_banks_keep_their_nonzeros) {
+  // The paper's settings (r = u = 4, no extension): M = Phi and N = Y are the bank's own stack,
+  // the published Delta is det(Phi) as Eigen's LU of a copy gives it, and Phi theta = Y holds
+  // for the true theta.
+  // Each bank (z and two degree-1 polynomials, inputs y, f_1, f_2, first order) steps with the
+  // 17 nonzeros of its 5 x 11 [D | Gnow | Gnext].
+  const auto c = dremlib::test::nomoto(1000.0);
+  const auto data = dremlib::test::simulate(c);
+  tv::Estimator<double> est(c.model);
+  double worst_delta = 0.0, worst_eq = 0.0;
+  for (const auto& s : data) {
+    const auto& out = est.update({s.t, s.y, {s.y * std::abs(s.y), s.u}});
+    if (s.t < 0.5) continue;
+    ASSERT_EQ(&est.m(), &est.filters().phi());
+    ASSERT_EQ(&est.n(), &est.filters().y());
+    const Eigen::Matrix4d phi = est.filters().phi();
+    const double hadamard = phi.rowwise().norm().prod();  // bounds |det|; sets its rounding
+    worst_delta = std::max(worst_delta, std::abs(out.delta - phi.determinant()) / hadamard);
+    Eigen::Vector4d theta(s.a[0], s.a[1], s.b[0], s.b[1]);
+    const double ymax = est.n().cwiseAbs().maxCoeff();
+    worst_eq = std::max(worst_eq, (est.m() * theta - est.n()).cwiseAbs().maxCoeff() / ymax);
+  }
+  EXPECT_LT(worst_delta, 1e-13);
+  EXPECT_LT(worst_eq, 1e-5);
+  for (int i = 0; i < est.filters().rows(); ++i) EXPECT_EQ(est.filters().bank(i).nonzeros(), 17);
+}
+
 TEST(TimeVaryingEstimator, energy_normalised_estimate_does_not_depend_on_the_scale_of_delta) {
   // Multiplying the regressor f_1 by 1000 divides a_1 by 1000 and multiplies Delta by a constant;
   // with the energy-normalised gain the estimate of 1000 a_1 is what it was.

@@ -23,9 +23,10 @@
 //      exactness untouched; peak: the core's GainScaling).
 //
 // Estimate: every a_k(t) with its generator's derivatives (theta), w, Delta and `converged`.
-// Memory is fixed at construction (capacities in config.hpp; sizeof(Estimator<double>) is 116 kB,
-// Estimator<float> 103 kB, mostly the banks' discretisation workspaces); update() neither
-// allocates nor throws.
+// Memory is fixed at construction (capacities in config.hpp; sizeof(Estimator<double>) is 53 kB,
+// Estimator<float> 34 kB, mostly the banks' coefficients); update() neither allocates nor throws.
+// Without extension and with as many banks as unknowns (the paper's settings) the stack Phi, Y is
+// mixed where the banks formed it (m() and n() are then the banks' phi() and y()).
 // A sample with a non-finite value or a time not after the previous sample is rejected
 // (accepted = false) and leaves the state as it was.
 #pragma once
@@ -33,6 +34,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <type_traits>
 
 #include "drem/common.hpp"
 #include "drem/estimator/finite_time.hpp"
@@ -82,6 +84,9 @@ class Estimator {
   using Core = FiniteTime<S, Dyn, max_unknowns>;
   using Square = Matrix<S, Dyn, Dyn, max_unknowns, max_unknowns>;
   using Vec = Vector<S, Dyn, max_unknowns>;
+  static_assert(std::is_same_v<typename Bank::Stack, Square> &&
+                    std::is_same_v<typename Bank::Rows, Vec>,
+                "m() and n() return the bank's stack itself when it is square");
 
   explicit Estimator(const Config<S>& cfg) : cfg_(cfg), problems_(cfg.validate()) {
     if (!problems_.ok()) return;
@@ -98,6 +103,7 @@ class Estimator {
     core_ = Core(fc);
     energy_ = e.normalized && e.normalization == Normalization::energy;
     extend_ = e.extension == Extension::kreisselmeier;
+    square_ = !extend_ && bank_.rows() == u_;
     m_.setZero(u_, u_);
     n_.setZero(u_);
     z_.setZero(u_);
@@ -144,18 +150,18 @@ class Estimator {
     if (!(s.t - t_ > S(0)) || !std::isfinite(s.t - t_)) return est_;
     const S h = clock_.step(t_, s.t);  // the stamps' rounding taken out (signal/step_clock.hpp)
     bank_.step(s.y, s.f, h);
-    if (extend_) {
-      extend(h);
-    } else if (bank_.rows() == u_) {
-      m_ = bank_.phi().topLeftCorner(u_, u_);
-      n_ = bank_.y().head(u_);
+    S delta;
+    if (square_) {  // the stack itself (Phi is u x u): mixed where it is, no copy
+      delta = mix_into(bank_.phi(), bank_.y(), z_);
     } else {
-      m_.noalias() = bank_.phi().transpose().lazyProduct(bank_.phi());
-      n_.noalias() = bank_.phi().transpose().lazyProduct(bank_.y());
+      if (extend_) {
+        extend(h);
+      } else {
+        m_.noalias() = bank_.phi().transpose().lazyProduct(bank_.phi());
+        n_.noalias() = bank_.phi().transpose().lazyProduct(bank_.y());
+      }
+      delta = mix_into(m_, n_, z_);
     }
-    const auto mixed = mix(m_, n_);
-    S delta = mixed.delta;
-    z_ = mixed.z;
     const S raw_delta = delta;
     if (energy_) scale_by_energy(delta, h);
     core_.update(delta, z_, h);  // a non-finite (Delta, Z) leaves the estimator as it was
@@ -176,8 +182,8 @@ class Estimator {
   /// The filters and the last stacked regression Y = Phi theta (diagnostics).
   const Bank& filters() const { return bank_; }
   /// The last square regression M theta = N that was mixed (R theta = zeta when extended).
-  const Square& m() const { return m_; }
-  const Vec& n() const { return n_; }
+  const Square& m() const { return square_ ? bank_.phi() : m_; }
+  const Vec& n() const { return square_ ? bank_.y() : n_; }
   const Core& finite_time() const { return core_; }
 
  private:
@@ -278,7 +284,8 @@ class Estimator {
   Generator<S, Dyn, max_unknowns> gen_;
   Core core_;
   bool energy_ = false, extend_ = false;
-  Square m_, f_, tmp_;  // m_, n_: the square regression mixed (R, zeta when extended)
+  bool square_ = false;  // no extension and as many banks as unknowns: M = Phi, N = Y
+  Square m_, f_, tmp_;   // m_, n_: the square regression mixed (R, zeta when extended)
   Vec n_, z_, row_;
   S f_h_ = S(-1);
   S energy_scale_ = S(0), energy_sum_ = S(0);

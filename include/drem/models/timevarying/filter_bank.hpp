@@ -21,7 +21,8 @@
 // A bank is one filter x = (z, q_1, ..., q_K), block-diagonal A = diag(-l, -(l I + G^T)), inputs
 // v = (y, f_1, ..., f_K), B(z, y) = l, B(q_k,1, f_k) = 1, stepped exactly for each input's hold
 // (first order for y and the f_k unless a regressor is marked held) by the core's
-// StateSpaceFilter (increment form, compensated state: accurate in float at l h = 1e-3): on
+// StateSpaceFilter (increment form, compensated state: accurate in float at l h = 1e-3; it steps
+// with the exact nonzeros of its coefficients only, 17 of 55 for the paper's example): on
 // sampled data the regression is exact up to the hold's reconstruction error, O(h^2) for first
 // order. Stacking r banks gives Y (r x 1) and Phi (r x u), row i for
 // constant lambda_i, u = q (+ 1 with initial_error).
@@ -99,11 +100,13 @@ class FilterBank {
   void step(S y, const F& f, S h) {
     load(y, f);
     elapsed_ += h;
+    S* const phi = phi_.data();  // column-major, r_ rows: Phi(i, j) at i + j r_
     for (int i = 0; i < r_; ++i) {
-      const auto& x = banks_[static_cast<std::size_t>(i)].step(input_, h);
-      y_(i) = y - x(0);
-      phi_.row(i).head(q_) = x.segment(1, q_).transpose();
-      if (u_ > q_) phi_(i, q_) = -std::exp(-lambda_[static_cast<std::size_t>(i)] * elapsed_);
+      const S* x = banks_[static_cast<std::size_t>(i)].step(input_, h).data();
+      y_(i) = y - x[0];
+      S* row = phi + i;
+      for (int j = 0; j < q_; ++j) row[j * r_] = x[1 + j];
+      if (u_ > q_) row[q_ * r_] = -std::exp(-lambda_[static_cast<std::size_t>(i)] * elapsed_);
     }
   }
 
