@@ -1,5 +1,5 @@
 # Seed 001, y = A sin(w0 t^n + phi): regressor, estimator, the issue's cases (tests/models/chirp).
-drem_add_test(drem_chirp_tests test_regressor.cpp test_estimator.cpp)
+drem_add_test(drem_chirp_tests test_regressor.cpp test_estimator.cpp test_fast_paths.cpp)
 
 # The long record (~1e7 samples; a few seconds in Release).
 drem_add_test(drem_chirp_long_record_tests test_long_record.cpp)

@@ -6,8 +6,10 @@
 //   m = T mu        T unit lower triangular: a change of coordinates (below); T = I at the start
 //   Kreisselmeier   [Psi | N]' = -a [Psi | N] + [m m^T | m y]  (eq. 13), first-order hold on the
 //                   products, exact per step (so Psi theta = N holds exactly whenever y = m^T theta
-//                   holds at the samples: the accuracy is all in m)
-//   mix             Delta = det Psi, Z = adj(Psi) N = Delta theta~  (eq. 14)
+//                   holds at the samples: the accuracy is all in m); only the 6 + 3 distinct
+//                   entries are filtered (Psi is symmetric: the same numbers, Packed)
+//   mix             Delta = det Psi, Z = adj(Psi) N = Delta theta~  (eq. 14), the cofactors of
+//                   mixing.hpp with the 6 distinct ones of a symmetric Psi formed once
 //   Gradient        th_i <- c th_i + (1 - c) Z_i / Delta, c = exp(-gamma_i Delta^2 h)  (eq. 15)
 //   recovery        x'(t_a) = T^T th (the scaled state at the anchor, regressor.hpp), moved to
 //                   the newest sample, x = x(t_k) = Phi' x'(t_a) (scaled), then w0 = sqrt|x3|
@@ -15,7 +17,9 @@
 //                   any t, with proj max(omega_min^2, x3) when omega_min > 0), and the phase,
 //                   which the paper does not give: the signal's phase at t_k is
 //                   psi = w0 t_k^n + phi = atan2(y(t_k), y'(t_k) / (w0 n t_k^(n-1))), so
-//                   phi = psi - w0 t_k^n wrapped to [0, 2 pi).
+//                   phi = psi - w0 t_k^n wrapped to [0, 2 pi) (detail::atan2 below: to an ulp,
+//                   std::atan2 for the edge cases; A by sqrt of the sum of squares where these
+//                   cannot overflow or underflow, std::hypot elsewhere).
 // Estimate::theta is x(t_a) = (y, y', w0^2) at the anchor t_a (eq. 6): the paper's theta while
 // t_a = t0.
 //
@@ -52,6 +56,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <numbers>
 
 #include "drem/common.hpp"
@@ -99,6 +104,54 @@ inline const char* to_string(Status s) {
   return "?";
 }
 
+namespace detail {
+
+/// atan2(y, x) in (-pi, pi], to about an ulp of the larger of the result and pi/4 (the libm
+/// atan2 is a few times dearer). Reduction: z = min/max of |x|, |y| in [0, 1], and
+/// z > tan(pi/8) as (z - 1)/(z + 1) (atan z = pi/4 + atan of that), so |t| <= tan(pi/8) and
+/// atan t = t + t w P(w), w = t^2, with P the Chebyshev fit of (atan(sqrt w)/sqrt w - 1)/w on
+/// [0, (1.001 tan(pi/8))^2]: relative error 6e-18 (double, 11 terms) and 9e-11 (float, 6), below
+/// the rounding of t itself. Then pi/2 - r, pi - r and the sign of y. Zeros, inf, nan and |x|,
+/// |y| beyond max/4 go to std::atan2.
+template <Real S>
+S atan2(S y, S x) {
+  const S ax = std::abs(x), ay = std::abs(y);
+  const bool swap = ay > ax;
+  const S num = swap ? ax : ay;
+  const S den = swap ? ay : ax;
+  if (!(den > S(0) && den <= S(0.25) * std::numeric_limits<S>::max())) return std::atan2(y, x);
+  constexpr long double pi = std::numbers::pi_v<long double>;
+  constexpr S pi_hi = S(pi), pi_lo = S(pi - static_cast<long double>(pi_hi));
+  constexpr S pi2_hi = S(pi / 2), pi2_lo = S(pi / 2 - static_cast<long double>(pi2_hi));
+  constexpr S pi4_hi = S(pi / 4), pi4_lo = S(pi / 4 - static_cast<long double>(pi4_hi));
+  const bool big = num > S(0.41421356237309504880) * den;  // z > tan(pi/8)
+  const S t = big ? (num - den) / (num + den) : num / den;
+  const S w = t * t;
+  S p;
+  if constexpr (sizeof(S) <= 4) {
+    constexpr S c[] = {S(0.050441168270641104101), S(-0.0862311602509026784117),
+                       S(0.110711556047158942642), S(-0.142841398830812580162),
+                       S(0.199999770487861396093), S(-0.333333332786466724115)};
+    p = c[0];
+    for (int k = 1; k < 6; ++k) p = p * w + c[k];
+  } else {
+    constexpr S c[] = {
+        S(-0.0191472489646117653239), S(0.0392074332126119614913),  S(-0.0508461035763176513628),
+        S(0.0585798835024576219133),  S(-0.0666449294580626412431), S(0.0769218187603684553083),
+        S(-0.0909090452147169074555), S(0.11111111013860687802),    S(-0.142857142846491735105),
+        S(0.199999999999954373381),   S(-0.333333333333333300942)};
+    p = c[0];
+    for (int k = 1; k < 11; ++k) p = p * w + c[k];
+  }
+  S r = t + t * (w * p);  // atan t
+  if (big) r = pi4_hi + (r + pi4_lo);
+  if (swap) r = (pi2_hi - r) + pi2_lo;
+  if (x < S(0)) r = (pi_hi - r) + pi_lo;
+  return std::copysign(r, y);
+}
+
+}  // namespace detail
+
 template <Real S, Real Time = S>
 struct Estimate {
   using Vec3 = Vector<S, 3>;
@@ -127,6 +180,9 @@ class Estimator {
   using Vec3 = Vector<S, 3>;
   using Mat3 = Matrix<S, 3, 3>;
   using Augmented = Matrix<S, 3, 4>;  // [Psi | N]
+  /// The 6 + 3 distinct entries of [Psi | N] (Psi is symmetric), as the extension filters them:
+  /// (Psi00, Psi10, Psi20, Psi11, Psi21, Psi22, N0, N1, N2).
+  using Packed = Vector<S, 9>;
 
   Estimator() : Estimator(Config{}) {}
   /// Takes all memory here; validate() is run once and its problems kept.
@@ -144,7 +200,7 @@ class Estimator {
   void reset() {
     reg_.reset();
     clock_.reset();
-    ext_.reset(Augmented::Zero());
+    ext_.reset(Packed::Zero());
     gcfg_.theta0 = cfg_.theta0;
     grad_ = Gradient<S, 3>(gcfg_);
     t_ = Mat3::Identity();
@@ -169,7 +225,7 @@ class Estimator {
     // differ anyway.
     const S h_t = started_ && cfg_.clock == Clock::t ? clock_.step(reg_.t(), s.t) : S(0);
     reg_.push(s.t, s.y);
-    products(t_ * reg_.mu(), s.y);
+    products(coordinates_times(reg_.mu()), s.y);
     est_.t = s.t;
     ++est_.samples;
     est_.status = Status::ok;
@@ -181,13 +237,12 @@ class Estimator {
       return est_;
     }
     const S h = cfg_.clock == Clock::t ? h_t : S(reg_.last_gap());
-    ext_.step(products_, h);
-    const Mat3 psi = ext_.value().template leftCols<3>();
-    const Vec3 nvec = ext_.value().col(3);
-    const auto mixed = mix(psi, nvec);
-    if (!grad_.update(mixed.delta, mixed.z, h)) est_.status = Status::out_of_range;
-    est_.delta = mixed.delta;
-    if (cfg_.decorrelate) decorrelate_if_needed(psi, s.y);
+    const Packed& e = ext_.step(products_, h);
+    Vec3 z;
+    const S delta = mix_symmetric(e, z);
+    if (!grad_.update(delta, z, h)) est_.status = Status::out_of_range;
+    est_.delta = delta;
+    if (cfg_.decorrelate && correlated(e)) decorrelate(unpack(e), s.y);
     if (cfg_.reanchor > S(0) && settled() && s.t - reg_.anchor() >= Time(cfg_.reanchor)) {
       t_ = t_ * reg_.transition().transpose();  // mu_old = Phi'^T mu_new: m is unchanged
       reg_.reanchor();
@@ -208,7 +263,12 @@ class Estimator {
   /// The current change of coordinates m = T mu (unit lower triangular).
   const Mat3& coordinates() const { return t_; }
   /// [Psi | N] in the current coordinates.
-  const Augmented& extension() const { return ext_.value(); }
+  Augmented extension() const {
+    Augmented a;
+    a.template leftCols<3>() = unpack(ext_.value());
+    a.col(3) = ext_.value().template tail<3>();
+    return a;
+  }
 
  private:
   static constexpr S max_correlation = S(0.5);
@@ -220,8 +280,35 @@ class Estimator {
 
   void products(const Vec3& m, S y) {
     m_ = m;
-    products_.template leftCols<3>().noalias() = m * m.transpose();
-    products_.col(3) = m * y;
+    products_ << m(0) * m(0), m(1) * m(0), m(2) * m(0), m(1) * m(1), m(2) * m(1), m(2) * m(2),
+        m(0) * y, m(1) * y, m(2) * y;
+  }
+
+  static Mat3 unpack(const Packed& e) {
+    Mat3 psi;
+    psi << e(0), e(1), e(2), e(1), e(3), e(4), e(2), e(4), e(5);
+    return psi;
+  }
+
+  /// m = T mu for the unit lower triangular T (regressor.hpp: mu(0) = 1).
+  Vec3 coordinates_times(const Vec3& mu) const {
+    return Vec3(mu(0), t_(1, 0) * mu(0) + mu(1), t_(2, 0) * mu(0) + t_(2, 1) * mu(1) + mu(2));
+  }
+
+  /// Delta = det Psi and z = adj(Psi) N for the symmetric Psi of the packed entries: the cofactors
+  /// of mixing.hpp, each of the 6 distinct ones formed once.
+  static S mix_symmetric(const Packed& e, Vec3& z) {
+    const S p00 = e(0), p10 = e(1), p20 = e(2), p11 = e(3), p21 = e(4), p22 = e(5);
+    const S c00 = p11 * p22 - p21 * p21;
+    const S c10 = p21 * p20 - p10 * p22;
+    const S c20 = p10 * p21 - p11 * p20;
+    const S c11 = p00 * p22 - p20 * p20;
+    const S c21 = p20 * p10 - p00 * p21;
+    const S c22 = p00 * p11 - p10 * p10;
+    const S n0 = e(6), n1 = e(7), n2 = e(8);
+    z = Vec3(c00 * n0 + c10 * n1 + c20 * n2, c10 * n0 + c11 * n1 + c21 * n2,
+             c20 * n0 + c21 * n1 + c22 * n2);
+    return c00 * p00 + c10 * p10 + c20 * p20;  // first column's Laplace expansion
   }
 
   S w_now() const { return w_carry_ * grad_.w().maxCoeff(); }
@@ -233,18 +320,30 @@ class Estimator {
     anchor_scale_ = S(std::pow(reg_.anchor() / Time(cfg_.t0), Time(cfg_.n) - Time(1)));
   }
 
+  /// sqrt(a^2 + b^2): the plain form where the squares can neither overflow nor lose digits to
+  /// underflow, std::hypot elsewhere (and for inf, nan).
+  static S norm2(S a, S b) {
+    const S big = S(0.5) * std::sqrt(std::numeric_limits<S>::max());
+    const S small = std::sqrt(std::numeric_limits<S>::min()) / std::numeric_limits<S>::epsilon();
+    const S m = std::max(std::abs(a), std::abs(b));
+    if (m <= big && m >= small) return std::sqrt(a * a + b * b);
+    return std::hypot(a, b);
+  }
+
   S projected(S th3) const {
     return cfg_.omega_min > S(0) ? std::max(cfg_.omega_min * cfg_.omega_min, th3) : std::abs(th3);
   }
 
-  /// Psi = L D L^T; when two columns are correlated beyond max_correlation and Psi is positive
-  /// definite, changes the coordinates by L^-1 (see the header).
-  void decorrelate_if_needed(const Mat3& psi, S y) {
+  /// True when two columns of Psi (packed) are correlated beyond max_correlation.
+  static bool correlated(const Packed& e) {
     const S lim = max_correlation * max_correlation;
-    const bool correlated = psi(1, 0) * psi(1, 0) > lim * psi(0, 0) * psi(1, 1) ||
-                            psi(2, 0) * psi(2, 0) > lim * psi(0, 0) * psi(2, 2) ||
-                            psi(2, 1) * psi(2, 1) > lim * psi(1, 1) * psi(2, 2);
-    if (!correlated) return;
+    return e(1) * e(1) > lim * e(0) * e(3) || e(2) * e(2) > lim * e(0) * e(5) ||
+           e(4) * e(4) > lim * e(3) * e(5);
+  }
+
+  /// Psi = L D L^T; when Psi is positive definite, changes the coordinates by L^-1 (see the
+  /// header). Called when correlated().
+  [[gnu::noinline]] void decorrelate(const Mat3& psi, S y) {
     const S d0 = psi(0, 0);
     if (!(d0 > S(0))) return;
     const S l10 = psi(1, 0) / d0;
@@ -259,9 +358,10 @@ class Estimator {
     r(1, 0) = -l10;
     r(2, 1) = -l21;
     r(2, 0) = l10 * l21 - l20;
-    Augmented moved;
-    moved.template leftCols<3>().noalias() = r * psi * r.transpose();
-    moved.col(3).noalias() = r * ext_.value().col(3);
+    const Mat3 d = r * psi * r.transpose();
+    const Vec3 nn = r * ext_.value().template tail<3>();
+    Packed moved;
+    moved << d(0, 0), d(1, 0), d(2, 0), d(1, 1), d(2, 1), d(2, 2), nn(0), nn(1), nn(2);
     products(r * m_, y);  // the held input, in the new coordinates
     ext_.reset(moved, products_);
     const Vec3& th = grad_.theta();  // th <- R^-T th = L^T th
@@ -277,18 +377,24 @@ class Estimator {
   // signal), but taken where the data are, not extrapolated back to an anchor that may lie far
   // beyond a short memory.
   void recover() {
-    const Vec3 xa = t_.transpose() * grad_.theta();  // scaled state x'(t_a)
-    const Vec3 x = reg_.transition() * xa;           // x'(t_k)
+    const Vec3& th = grad_.theta();
+    const Vec3 xa(th(0) + t_(1, 0) * th(1) + t_(2, 0) * th(2), th(1) + t_(2, 1) * th(2),
+                  th(2));                      // scaled state x'(t_a) = T^T th (T unit lower)
+    const Vec3 x = reg_.transition_times(xa);  // x'(t_k)
     const S kappa = reg_.kappa();
     const S th3 = projected(x(2));
     const S wp = std::sqrt(th3);
     est_.omega0 = std::sqrt(std::abs(x(2)));
-    est_.A = std::hypot(x(0), x(1) / (kappa * wp));  // no overflow of the squares
+    const S q = x(1) / (kappa * wp);
+    est_.A = norm2(x(0), q);
     constexpr Time two_pi = Time(2) * std::numbers::pi_v<Time>;
-    const Time psi = Time(std::atan2(x(0), x(1) / (kappa * wp)));  // w0 t_k^n + phi
+    const Time psi = Time(detail::atan2(x(0), q));  // w0 t_k^n + phi
     const Time raw = psi - Time(wp) * (anchor_tau_ + reg_.tau_since_anchor());
-    Time phi = raw - two_pi * std::floor(raw / two_pi);
-    if (!(phi >= Time(0) && phi < two_pi)) phi = Time(0);  // rounding at a multiple of 2 pi
+    constexpr Time inv_two_pi = Time(1) / two_pi;
+    Time phi = raw - two_pi * std::floor(raw * inv_two_pi);
+    if (phi < Time(0)) phi += two_pi;  // the rounding of raw / (2 pi) at a multiple of 2 pi
+    if (phi >= two_pi) phi -= two_pi;
+    if (!(phi >= Time(0) && phi < two_pi)) phi = Time(0);
     est_.phi = S(phi);
     est_.theta = Vec3(xa(0), xa(1) * anchor_scale_, xa(2));
     est_.w = w_now();
@@ -299,12 +405,12 @@ class Estimator {
   Problems problems_;
   Regressor<S, Time> reg_;
   StepClock<S, Time> clock_;
-  ElementwiseLag<S, 3, 4> ext_;
+  ElementwiseLag<S, 9, 1> ext_;
   typename Gradient<S, 3>::Config gcfg_;
   Gradient<S, 3> grad_;
   Mat3 t_ = Mat3::Identity();
   Vec3 m_ = Vec3::Zero();
-  Augmented products_ = Augmented::Zero();
+  Packed products_ = Packed::Zero();
   S w_carry_ = S(1);
   Time anchor_tau_ = Time(1);
   S anchor_scale_ = S(1);
