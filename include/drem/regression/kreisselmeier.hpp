@@ -8,8 +8,10 @@
 // samples and each entry is filtered by 1/(p+a) exactly (elementwise_lag.hpp). Because the filter
 // and the hold are linear and the same for both, Psi_k theta = N_k holds exactly at every sample
 // whenever Y_k = Phi_k theta holds at the samples: the extension itself adds no error.
-// Psi is symmetric, so only its upper triangle is formed and filtered: the q (q + 1) / 2 + q
-// distinct entries (9 instead of 12 for q = 3), packed column by column, then N.
+// All q (q + 1) entries are filtered although Psi is symmetric: filtering only the q (q + 3) / 2
+// distinct ones takes fewer instructions but ran slower (generic_drem_p3 60 -> 80 ns): the
+// products were stored entry by entry and loaded back in pairs by the vectorised filter, which
+// defeats the processor's store-to-load forwarding.
 #pragma once
 
 #include "drem/common.hpp"
@@ -21,21 +23,17 @@ namespace dremlib {
 template <Real S, int Q, int MaxQ = Q>
 class Kreisselmeier {
  public:
-  /// Distinct entries of [Psi | N]: the upper triangle of Psi, then N.
-  static constexpr int packed_size(int q) {
-    return q == Eigen::Dynamic ? Eigen::Dynamic : q * (q + 3) / 2;
-  }
-  static constexpr int P = packed_size(Q);
-  static constexpr int MaxP = MaxQ * (MaxQ + 3) / 2;
-  using Packed = Matrix<S, P, 1, MaxP, 1>;
+  static constexpr int Cols = add_sizes(Q, 1);
+  static constexpr int MaxCols = MaxQ + 1;
+  using Augmented = Matrix<S, Q, Cols, MaxQ, MaxCols>;  // [Phi^T Phi | Phi^T Y]
   using Square = SquareRegression<S, Q, MaxQ>;
 
   Kreisselmeier() = default;
 
   /// a >= 0 is the forgetting rate; q the number of unknowns (needed when Q is Dynamic).
   explicit Kreisselmeier(S a, Hold hold = Hold::first_order, Eigen::Index q = Q)
-      : lag_(a, S(1), hold, q * (q + 3) / 2, 1) {
-    products_.setZero(q * (q + 3) / 2);
+      : lag_(a, S(1), hold, q, q + 1), q_(q) {
+    products_.setZero(q, q + 1);
     out_.m.setZero(q, q);
     out_.n.setZero(q);
   }
@@ -61,8 +59,8 @@ class Kreisselmeier {
   /// Scales the stored extension by s (Psi, N and the held products alike): the regression
   /// Psi theta = N is unchanged. Used to keep long records inside the floating-point range.
   void rescale(S s) {
-    const Packed x = lag_.value() * s;
-    const Packed v = lag_.input() * s;
+    Augmented x = lag_.value() * s;
+    Augmented v = lag_.input() * s;
     lag_.reset(x, v);
     split();
   }
@@ -72,12 +70,17 @@ class Kreisselmeier {
  private:
   template <typename DerivedPhi, typename DerivedY>
   void form(const Eigen::MatrixBase<DerivedPhi>& phi, const Eigen::MatrixBase<DerivedY>& y) {
-    packed_products(phi, y, products_);
+    products_.leftCols(q_).noalias() = phi.transpose().lazyProduct(phi);
+    products_.col(q_).noalias() = phi.transpose().lazyProduct(y);
   }
-  void split() { unpack_products(lag_.value(), out_.m, out_.n); }
+  void split() {
+    out_.m = lag_.value().leftCols(q_);
+    out_.n = lag_.value().col(q_);
+  }
 
-  ElementwiseLag<S, P, 1, MaxP, 1> lag_;
-  Packed products_;
+  ElementwiseLag<S, Q, Cols, MaxQ, MaxCols> lag_;
+  Eigen::Index q_ = Q;
+  Augmented products_;
   Square out_;
 };
 
