@@ -9,9 +9,9 @@
 // and the hold are linear and the same for both, Psi_k theta = N_k holds exactly at every sample
 // whenever Y_k = Phi_k theta holds at the samples: the extension itself adds no error.
 // All q (q + 1) entries are filtered although Psi is symmetric: filtering only the q (q + 3) / 2
-// distinct ones takes fewer instructions but ran slower (generic_drem_p3 60 -> 80 ns): the
-// products were stored entry by entry and loaded back in pairs by the vectorised filter, which
-// defeats the processor's store-to-load forwarding.
+// distinct ones takes fewer instructions but ran slower (generic_drem_p3 60 -> 80 ns), probably
+// because the products were stored entry by entry and loaded back in pairs by the vectorised
+// filter, which defeats store-to-load forwarding (no hardware counters here to confirm it).
 #pragma once
 
 #include "drem/common.hpp"
