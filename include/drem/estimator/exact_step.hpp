@@ -3,10 +3,11 @@
 // On a scalar regression Z = Delta theta the gradient th' = k(t) (Z/Delta - th) with the gain
 // k = gamma Delta^2 (or the normalised k = gamma (Delta/s)^2) held over a step of length h is
 //   th <- c th + b Z,   c = exp(-k h),   b = (1 - c) / Delta.
-// b is formed as phi_1(-x) gamma h Delta / s^2 with x = k h when x < 1, so it stays finite and
-// accurate as Delta -> 0 (SPEC 1.3), and as -expm1(-x) / Delta otherwise, which is finite however
-// large Delta is (x = inf gives c = 0, b = 1/Delta). No Euler step: gamma Delta^2 h reaches 1e20.
-// A |Delta| so small that b overflows (below about 1 / max, in the subnormal range) takes no step.
+// b is formed as -expm1(-x) / Delta with x = k h, finite however large Delta is (x = inf gives
+// c = 0, b = 1/Delta), and as phi_1(-x) gamma h Delta / s^2 where x is subnormal or 1/Delta
+// overflows, so it stays finite and accurate as Delta -> 0 (SPEC 1.3). No Euler step: gamma Delta^2
+// h reaches 1e20. A |Delta| so small that b overflows (below about 1 / max, in the subnormal range)
+// takes no step.
 //
 // Normalisation: s is the running peak of |Delta| (forgotten at rate `peak_decay`, 1/s), so
 // k = gamma (Delta/s)^2 lies in [0, gamma] whatever the scale of Delta: multiplying every Delta by
@@ -14,9 +15,9 @@
 #pragma once
 
 #include <cmath>
+#include <limits>
 
 #include "drem/common.hpp"
-#include "drem/signal/phi_functions.hpp"
 
 namespace dremlib {
 
@@ -32,19 +33,27 @@ template <Real S>
 ScalarStep<S> exact_step(S gamma, S delta, S scale, S h) {
   ScalarStep<S> st;
   if (delta == S(0) || scale == S(0)) return st;
-  const S r = delta / scale;
-  const S x = gamma * h * r * r;
+  // 1/Delta is formed beside x and the exponential, not after them: the step's chain of
+  // dependent operations is then one division shorter.
+  const S inv = S(1) / delta;
+  const S r = scale == S(1) ? delta : delta / scale;
+  const S gh = gamma * h;
+  const S x = gh * r * r;
   if (x < S(1)) {
-    // One transcendental: c = 1 + expm1(-x) and phi_1(-x) = -expm1(-x) / x.
+    // One transcendental: c = 1 + expm1(-x), accurate to rounding however small x is.
     const S em1 = std::expm1(-x);
     st.c = S(1) + em1;
     st.one_minus_c = -em1;
-    // Divided by the scale last: r / scale alone overflows when the scale is subnormal.
-    st.b = (x > S(0) ? -em1 / x : S(1)) * gamma * h * r / scale;
+    // b = -expm1(-x) / Delta, or, where x is subnormal (expm1(-x) = -x has lost digits) or 1/Delta
+    // overflows (Delta subnormal, normalised), phi_1(-x) gamma h Delta / s^2 with
+    // phi_1(-x) = -expm1(-x) / x (divided by the scale last: r / scale alone overflows when the
+    // scale is subnormal).
+    const bool plain = x >= std::numeric_limits<S>::min() && std::isfinite(inv);
+    st.b = plain ? -em1 * inv : (x > S(0) ? -em1 / x : S(1)) * gh * r / scale;
   } else {
     st.c = std::exp(-x);
     st.one_minus_c = S(1) - st.c;
-    st.b = st.one_minus_c / delta;
+    st.b = st.one_minus_c * inv;
   }
   // b ~ (1 - c) / Delta is not representable when |Delta| is below about 1 / max (subnormal):
   // such a sample counts as no excitation (no step), as Delta = 0 does.
