@@ -133,6 +133,43 @@ TEST(Mechanical, wrapped_or_offset_angle_gives_the_estimates_of_the_continuous_a
   }
 }
 
+// The increment is remainder(theta_k - theta_{k-1}, 2 pi) for every difference, the plain
+// difference below pi and at +-pi itself (a tie, to the even quotient 0), wrapped beyond.
+template <typename S>
+void angle_increment_is_the_remainder() {
+  const S pi = std::numbers::pi_v<S>;
+  std::vector<S> diffs = {S(0),
+                          S(1e-30),
+                          S(-0.5),
+                          S(3),
+                          pi,
+                          -pi,
+                          std::nextafter(pi, S(10)),
+                          -std::nextafter(pi, S(10)),
+                          S(4),
+                          S(-4),
+                          S(7),
+                          S(-6.5),
+                          S(2) * pi,
+                          S(1e4),
+                          S(-3e5)};
+  for (S start : {S(0), S(5.5), S(-100), S(1e5)}) {
+    for (S d : diffs) {
+      dremlib::mechanical::AngleIncrement<S> inc;
+      inc.first(start);
+      const S theta = start + d;
+      const S want = std::remainder(theta - start, S(2) * pi);
+      EXPECT_EQ(inc.next(theta), want) << "start " << start << " d " << d;
+    }
+  }
+}
+TEST(Mechanical, angle_increment_is_the_remainder_double) {
+  angle_increment_is_the_remainder<double>();
+}
+TEST(Mechanical, angle_increment_is_the_remainder_float) {
+  angle_increment_is_the_remainder<float>();
+}
+
 // A long run in float: the angle grows to 1e4 rad (where a float angle carries 1e-3 rad) but
 // arrives wrapped, and the filters hold angles relative to the newest sample only.
 TEST(Mechanical, float_keeps_its_accuracy_when_the_angle_has_grown_large) {

@@ -44,9 +44,12 @@ class AngleIncrement {
   void first(S theta) { raw_ = theta; }
   /// theta_k - theta_{k-1}, unwrapped.
   S next(S theta) {
-    const S d = std::remainder(theta - raw_, S(2) * std::numbers::pi_v<S>);
+    // remainder(x, 2 pi) is x itself for |x| <= pi (its quotient rounds to 0, a tie to even):
+    // the library call only for a wrapped angle.
+    const S x = theta - raw_;
     raw_ = theta;
-    return d;
+    return std::abs(x) <= std::numbers::pi_v<S> ? x
+                                                : std::remainder(x, S(2) * std::numbers::pi_v<S>);
   }
 
  private:
