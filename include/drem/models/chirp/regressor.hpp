@@ -26,7 +26,7 @@
 // tau, unequal spacing allowed). The polynomial is kept in Newton form, updated with O(nodes)
 // operations per sample (the reciprocals of the spans first, so the recurrence has no division
 // in its chain), and integrated by Gauss-Radau sums with the fixed node at tau_k (where P = y_k
-// exactly: one Horner evaluation less) that are exact for its degree; no heap. A rule on p nodes
+// exactly: one evaluation of P less) that are exact for its degree; no heap. A rule on p nodes
 // has a local error O(D^(p+1) w0^p A); summed over an oscillating record the integrals carry a
 // relative error of order (w0 D)^p = (omega h)^p, omega = n w0 t^(n-1) the instantaneous frequency:
 // p = 2 is the trapezoid (error ~ (omega h)^2), p = 8 (the default) stays near 1e-10 at omega h =
@@ -249,15 +249,6 @@ class Regressor {
         inv[j] = S(1) / span;
       }
     }
-    S prev = y;      // y[tau_k .. tau_{k-j+1}]
-    S old = dd_[0];  // y[tau_{k-1} .. tau_{k-j}]
-    dd_[0] = y;
-    for (int j = 1; j < Q; ++j) {
-      const S next_old = dd_[j];
-      prev = (prev - old) * inv[j];
-      dd_[j] = prev;
-      old = next_old;
-    }
     // Nodes in v: x_0 = D (tau_k), x_1 = 0 (tau_{k-1}), x_i = -(tau_{k-1} - tau_{k-i}).
     S x[Q];
     x[0] = d;
@@ -280,8 +271,22 @@ class Regressor {
     using Points = Eigen::Array<S, M, 1>;
     using Consts = Eigen::Map<const Points>;
     const Points v = lo + width * Consts(rule.x);
-    Points p = Points::Constant(dd_[Q - 1]);
-    for (int j = Q - 2; j >= 0; --j) p = dd_[j] + (v - x[j]) * p;
+    // P(v) = sum_j dd_j N_j(v), N_j(v) = prod_{i<j} (v - x_i), summed as each dd_j is formed: the
+    // basis needs only the nodes, so P is complete one multiply-add after the last divided
+    // difference (Horner's rule would start only then).
+    Points p = Points::Constant(y);  // dd_0 N_0
+    Points basis = Points::Ones();
+    S prev = y;      // y[tau_k .. tau_{k-j+1}]
+    S old = dd_[0];  // y[tau_{k-1} .. tau_{k-j}]
+    dd_[0] = y;
+    for (int j = 1; j < Q; ++j) {
+      const S next_old = dd_[j];
+      prev = (prev - old) * inv[j];
+      dd_[j] = prev;
+      old = next_old;
+      basis *= v - x[j - 1];
+      p += prev * basis;
+    }
     const Points wp = Consts(rule.w) * p;
     S s1 = rule.w[M] * y + wp.sum();
     S s2 = (Consts(rule.one_minus_x) * wp).sum();
