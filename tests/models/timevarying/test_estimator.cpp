@@ -108,8 +108,10 @@ TYPED_TEST_SUITE(TimeVaryingScalar, Scalars);
 
 TYPED_TEST(TimeVaryingScalar, nomoto_and_the_default_cases_within_the_measured_tolerance) {
   // Double reaches the sampling error (2.5e-6 paper, 1.5e-6 defaults); float is limited by its
-  // rounding in the mixing of a poorly conditioned stack. Measured in float: paper 5.1e-4,
-  // defaults 3.9e-4 on the Nomoto example; 1.27e-4, 1.06e-4, 1.04e-4 on the three default cases.
+  // rounding in the mixing of a poorly conditioned stack. Measured in float: paper 2.4e-4,
+  // defaults 6.8e-4 on the Nomoto example (5.1e-4 and 3.9e-4 before the gradient's step changed
+  // its rounding: float figures here move with any change of rounding); 1.27e-4, 1.06e-4,
+  // 1.04e-4 on the three default cases.
   using S = TypeParam;
   const bool is_float = std::is_same_v<S, float>;
   const auto nomoto = dremlib::test::nomoto(1000.0);
