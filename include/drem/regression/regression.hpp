@@ -33,42 +33,4 @@ auto normal_equations(const Eigen::MatrixBase<DerivedPhi>& phi,
   return out;
 }
 
-/// Phi^T Phi and Phi^T Y of a stack Y = Phi theta (r x q, r x 1), packed: the upper triangle of
-/// the symmetric Phi^T Phi column by column (entry (i, j), i <= j, at j (j + 1) / 2 + i), then the
-/// q entries of Phi^T Y; out holds q (q + 3) / 2 entries. Each entry is the dot product of two
-/// columns: contiguous in a column-major stack, so vectorised over the rows, which may be a
-/// runtime count. For pmsm's stacks of 8 and 4 rows this is about 6 ns per sample faster than
-/// accumulating row by row, though it takes more instructions: the dot products are
-/// independent, where the accumulation was one chain per entry.
-template <typename DP, typename DY, typename DO>
-void packed_products(const Eigen::MatrixBase<DP>& phi, const Eigen::MatrixBase<DY>& y,
-                     Eigen::MatrixBase<DO>& out) {
-  constexpr int Q = DP::ColsAtCompileTime;
-  const Eigen::Index q = Q == Eigen::Dynamic ? phi.cols() : Q;
-  const Eigen::Index tri = q * (q + 1) / 2;
-  typename DO::PlainObject acc(out.rows(), out.cols());
-  Eigen::Index k = 0;
-  for (Eigen::Index c = 0; c < q; ++c) {
-    for (Eigen::Index r = 0; r <= c; ++r) acc(k++) = phi.col(r).dot(phi.col(c));
-  }
-  for (Eigen::Index c = 0; c < q; ++c) acc(tri + c) = phi.col(c).dot(y.col(0));
-  out = acc;
-}
-
-/// The square regression (M, N) of packed products (see packed_products); M is q x q already.
-template <typename DO, typename DM, typename DN>
-void unpack_products(const Eigen::MatrixBase<DO>& packed, Eigen::MatrixBase<DM>& m,
-                     Eigen::MatrixBase<DN>& n) {
-  constexpr int Q = DM::ColsAtCompileTime;
-  const Eigen::Index q = Q == Eigen::Dynamic ? m.cols() : Q;
-  Eigen::Index k = 0;
-  for (Eigen::Index c = 0; c < q; ++c) {
-    for (Eigen::Index r = 0; r <= c; ++r) {
-      m(r, c) = packed(k);
-      m(c, r) = packed(k++);
-    }
-  }
-  for (Eigen::Index c = 0; c < q; ++c) n(c) = packed(k++);
-}
-
 }  // namespace dremlib

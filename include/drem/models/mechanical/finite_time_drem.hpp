@@ -185,9 +185,9 @@ class FiniteTimeDrem {
  private:
   template <typename DP, typename DY>
   void form(const Eigen::MatrixBase<DP>& phi, const Eigen::MatrixBase<DY>& y) {
-    Vector<S, 9> packed;  // the upper triangle of M, then N
-    packed_products(phi, y, packed);
-    unpack_products(packed, m_, n_);
+    const auto sq = normal_equations(phi, y);
+    m_ = sq.m;
+    n_ = sq.n;
   }
   void mix_now() {
     if (!equilibrated_) {
