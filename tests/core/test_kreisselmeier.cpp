@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "drem/regression/kreisselmeier.hpp"
 #include "drem/regression/mixing.hpp"
@@ -54,6 +55,46 @@ TEST(NormalEquations, tall_stack_scaled_by_mu_gives_mu_squared_products) {
   const auto sq = dremlib::normal_equations(phi, y, 3.0);
   EXPECT_LT((sq.m - 9.0 * phi.transpose() * phi).norm(), 1e-12);
   EXPECT_LT((sq.m * theta - sq.n).norm(), 1e-12);
+}
+
+// normal_equations_into() takes a stack with a run-time row count bounded by 8 through the
+// fixed-size product of its actual row count, and a longer one through the run-time-length product:
+// every count, on both sides of that bound, against the sums written out in long double, in double
+// and float, into a block of a wider matrix as Kreisselmeier does.
+template <typename S, int MaxRows>
+void check_every_row_count() {
+  using Stack = Eigen::Matrix<S, Eigen::Dynamic, 3, 0, MaxRows, 3>;
+  using Column = Eigen::Matrix<S, Eigen::Dynamic, 1, 0, MaxRows, 1>;
+  for (int rows = 1; rows <= MaxRows; ++rows) {
+    Stack phi(rows, 3);
+    Column y(rows);
+    for (int i = 0; i < rows; ++i) {
+      for (int j = 0; j < 3; ++j) phi(i, j) = S(std::sin(1.3 * i + 0.7 * j + 0.1));
+      y(i) = S(std::cos(0.9 * i + 0.2));
+    }
+    Eigen::Matrix<S, 3, 4> out = Eigen::Matrix<S, 3, 4>::Constant(S(7));
+    dremlib::normal_equations_into(phi, y, out.leftCols(3), out.col(3));
+    const long double eps = std::numeric_limits<S>::epsilon();
+    for (int j = 0; j < 3; ++j) {
+      for (int c = 0; c < 4; ++c) {
+        long double want = 0, size = 0;
+        for (int i = 0; i < rows; ++i) {
+          const long double b = c < 3 ? phi(i, c) : y(i);
+          want += static_cast<long double>(phi(i, j)) * b;
+          size += std::abs(static_cast<long double>(phi(i, j)) * b);
+        }
+        EXPECT_LE(std::abs(out(j, c) - want), 2 * rows * eps * size)
+            << "rows " << rows << " entry (" << j << ", " << c << ")";
+      }
+    }
+    EXPECT_EQ(out.leftCols(3), out.leftCols(3).transpose()) << "rows " << rows;
+  }
+}
+
+TEST(NormalEquations, every_run_time_row_count_matches_the_written_out_sums) {
+  check_every_row_count<double, 8>();
+  check_every_row_count<float, 8>();
+  check_every_row_count<double, 12>();  // 9..12 rows: beyond the fixed-size dispatch
 }
 
 }  // namespace

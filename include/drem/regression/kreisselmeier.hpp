@@ -70,8 +70,7 @@ class Kreisselmeier {
  private:
   template <typename DerivedPhi, typename DerivedY>
   void form(const Eigen::MatrixBase<DerivedPhi>& phi, const Eigen::MatrixBase<DerivedY>& y) {
-    products_.leftCols(q_).noalias() = phi.transpose().lazyProduct(phi);
-    products_.col(q_).noalias() = phi.transpose().lazyProduct(y);
+    normal_equations_into(phi, y, products_.leftCols(q_), products_.col(q_));
   }
   void split() {
     out_.m = lag_.value().leftCols(q_);

@@ -192,9 +192,14 @@ TEST(Mechanical, float_keeps_its_accuracy_when_the_angle_has_grown_large) {
   std::printf("30 s, angle to %.0f rad, float: j %.2e f %.2e tau_L %.2e\n",
               m.theta(30.0) + mean_speed * 900 / 31, rel(j, kJ), rel(double(e.f), kF),
               rel(double(e.tau_L), kTau));
-  EXPECT_LT(rel(j, kJ), 6e-6);  // measured 3.6e-6, 8.7e-9, 1.7e-6
+  // What is left is float rounding summed over 3e5 samples, and it moves with the order of the
+  // additions: measured j 2.8e-6, f 2.2e-7, tau_L 5.8e-6 (Phi^T Phi by fixed-size products of
+  // the stack's row count), 3.6e-6, 8.7e-9, 1.7e-6 (by run-time-length ones). An angle held in
+  // float at 5800 rad would carry 2.4e-4 rad of error in each 0.02 rad step, about 1 % of the
+  // speed: these limits sit far below that and above the rounding.
+  EXPECT_LT(rel(j, kJ), 1e-5);
   EXPECT_LT(rel(double(e.f), kF), 1.5e-6);
-  EXPECT_LT(rel(double(e.tau_L), kTau), 3e-6);
+  EXPECT_LT(rel(double(e.tau_L), kTau), 1e-5);
 }
 
 TEST(Mechanical, equilibrated_mixing_is_the_plain_mixing_times_a_positive_scalar) {

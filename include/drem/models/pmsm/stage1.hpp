@@ -41,8 +41,6 @@ class Stage1 {
   using Config = Stage1Config<S, MaxAlphas>;
   using Two = Vector<S, 2>;
   using Vec3 = Vector<S, 3>;
-  using Rows = Matrix<S, Eigen::Dynamic, 3, MaxRows, 3>;
-  using Column = Vector<S, Eigen::Dynamic, MaxRows>;
   using Stack = Matrix<S, Eigen::Dynamic, 4, MaxRows, 4>;  // [Phi | Psi]
   // 1/(p+alpha) of (i_alpha, i_beta, cos, sin, u_alpha, u_beta): one chain per alpha, one
   // exponential for all six channels, each with its own hold.
@@ -60,8 +58,6 @@ class Stage1 {
     if (pf > S(0) && pf < slowest_) slowest_ = pf;
     start_after_ = cfg_.drem.start_time(slowest_);
     stack_.setZero(2 * k_, 4);
-    phi_.setZero(2 * k_, 3);
-    psi_.setZero(2 * k_);
   }
 
   void reset() { drem_.reset(); }
@@ -76,8 +72,7 @@ class Stage1 {
     }
     form(mu);
     post_.reset(stack_);
-    split();
-    drem_.first(phi_, psi_);
+    drem_.first(phi(), psi());
   }
 
   /// One step of length h to the new sample. Returns false when the estimator refused the step.
@@ -86,15 +81,15 @@ class Stage1 {
     for (int a = 0; a < k_; ++a) lag_[a].step(v, h);
     form(mu);
     if (cfg_.post_filter > S(0)) post_.step(stack_, h);
-    split();
-    return drem_.step(phi_, psi_, h);
+    return drem_.step(phi(), psi(), h);
   }
 
   const Vec3& theta() const { return drem_.theta(); }
   const mechanical::FiniteTimeDrem<S, MaxRows>& drem() const { return drem_; }
-  /// The stacked (post-filtered) regression of the newest sample: psi = phi eta_1.
-  const Rows& phi() const { return phi_; }
-  const Column& psi() const { return psi_; }
+  /// The stacked (post-filtered) regression of the newest sample: psi = phi eta_1 (views of the
+  /// stack, 2k x 3 and 2k x 1).
+  auto phi() const { return regression().template leftCols<3>(); }
+  auto psi() const { return regression().col(3); }
   /// Seconds after the first sample at which data enter (mu_1 > 0).
   S start_after() const { return start_after_; }
   /// The slowest pole of the bank and post-filter [rad/s].
@@ -120,11 +115,8 @@ class Stage1 {
       }
     }
   }
-  void split() {
-    const auto& src = cfg_.post_filter > S(0) ? post_.value() : stack_;
-    phi_ = src.leftCols(3);
-    psi_ = src.col(3);
-  }
+  /// [phi | psi]: the post-filtered stack, or the stack itself without the post-filter.
+  const Stack& regression() const { return cfg_.post_filter > S(0) ? post_.value() : stack_; }
 
   Config cfg_;
   int k_ = 0;
@@ -132,8 +124,6 @@ class Stage1 {
   ElementwiseLag<S, Eigen::Dynamic, 4, MaxRows, 4> post_;
   mechanical::FiniteTimeDrem<S, MaxRows> drem_;
   Stack stack_;
-  Rows phi_;
-  Column psi_;
   S slowest_ = S(0);
   S start_after_ = S(0);
 };
