@@ -2,8 +2,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
+#include "drem/signal/compensated.hpp"
 #include "drem/signal/elementwise_lag.hpp"
 #include "drem/signal/lag_chain.hpp"
 #include "drem/signal/state_space_filter.hpp"
@@ -279,6 +281,34 @@ TEST(LagChain, float_chain_at_100_khz_stays_within_float_accuracy_of_double) {
     }
   }
   EXPECT_LT(worst, 2e-6) << "float relative error of the states";
+}
+
+// NeumaierSum where the terms exceed the sum so far: 1 + 1e16 + 1 - 1e16 is 2 (a plain sum and
+// compensated_add() both give 0), and random terms of mixed sign and size across eight decades
+// in float stay within Neumaier's bound 2u|sum| + n u^2 sum|x| of the sum taken in double.
+TEST(NeumaierSum, keeps_what_terms_larger_than_the_sum_would_lose) {
+  dremlib::NeumaierSum<double> s;
+  double hi = 0, lo = 0;
+  for (double x : {1.0, 1e16, 1.0, -1e16}) {
+    s.add(x);
+    dremlib::compensated_add(hi, lo, x);
+  }
+  EXPECT_EQ(s.value(), 2.0);
+  EXPECT_EQ(hi + lo, 0.0);  // what the test would see without the larger-term case
+
+  std::mt19937 gen(7);
+  std::uniform_real_distribution<double> mag(-4.0, 4.0), sign(-1.0, 1.0);
+  dremlib::NeumaierSum<float> f;
+  double exact = 0, abs_sum = 0;
+  const int n = 20000;
+  for (int k = 0; k < n; ++k) {
+    const float x = float((sign(gen) < 0 ? -1.0 : 1.0) * std::pow(10.0, mag(gen)));
+    f.add(x);
+    exact += double(x);  // exact enough: 29 more bits than float
+    abs_sum += std::abs(double(x));
+  }
+  const double u = std::numeric_limits<float>::epsilon() / 2;
+  EXPECT_LE(std::abs(double(f.value()) - exact), 2 * u * std::abs(exact) + n * u * u * abs_sum);
 }
 
 }  // namespace

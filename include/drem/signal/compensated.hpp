@@ -12,6 +12,8 @@
 // summation) where TwoSum and a renormalisation take ten for the same accuracy on such sums.
 #pragma once
 
+#include <cmath>
+
 #include "drem/common.hpp"
 
 namespace dremlib {
@@ -24,6 +26,30 @@ inline void compensated_add(S& hi, S& lo, S inc) {
   lo = t - (s - hi);
   hi = s;
 }
+
+/// A running sum with Neumaier's compensation (Kahan-Babuska): each add takes the exact error of
+/// sum + x by Fast2Sum on whichever of the two is larger, so value() stays within a few ulps of
+/// the exact sum also where a term exceeds the sum so far (the integral of a signal that crosses
+/// zero, the sum of gaps from an empty start), which compensated_add() does not cover. One branch
+/// per add.
+template <typename S>
+class NeumaierSum {
+ public:
+  void reset(S v = S(0)) {
+    sum_ = v;
+    c_ = S(0);
+  }
+  void add(S x) {
+    const S t = sum_ + x;
+    c_ += std::abs(sum_) >= std::abs(x) ? (sum_ - t) + x : (x - t) + sum_;
+    sum_ = t;
+  }
+  S value() const { return sum_ + c_; }
+
+ private:
+  S sum_ = S(0);
+  S c_ = S(0);
+};
 
 template <typename M>
 class Compensated {

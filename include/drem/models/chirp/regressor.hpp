@@ -45,32 +45,9 @@
 #include <cmath>
 
 #include "drem/common.hpp"
+#include "drem/signal/compensated.hpp"
 
 namespace dremlib::chirp {
-
-/// A running sum with Neumaier's compensation: value() is accurate to a few ulps of the sum.
-template <Real S>
-class CompensatedSum {
- public:
-  void reset(S v = S(0)) {
-    sum_ = v;
-    c_ = S(0);
-  }
-  void add(S x) {
-    const S t = sum_ + x;
-    if (std::abs(sum_) >= std::abs(x)) {
-      c_ += (sum_ - t) + x;
-    } else {
-      c_ += (x - t) + sum_;
-    }
-    sum_ = t;
-  }
-  S value() const { return sum_ + c_; }
-
- private:
-  S sum_ = S(0);
-  S c_ = S(0);
-};
 
 template <Real S, Real Time = S>
 class Regressor {
@@ -339,8 +316,8 @@ class Regressor {
   Time t_ = Time(0), ta_ = Time(0), tau_ = Time(0), tau_a_ = Time(0), last_gap_ = Time(0);
   S y_ = S(0);
   S mu1_ = S(0);  // (tau - tau_a) / kappa
-  CompensatedSum<Time> sigma_;
-  CompensatedSum<S> i1_, i2_;
+  NeumaierSum<Time> sigma_;
+  NeumaierSum<S> i1_, i2_;
   int head_ = 0;
   S gap_[2 * max_nodes]{};  // tau_j - tau_{j-1}, ring buffer written twice (store())
   S dd_[max_nodes]{};       // Newton diagonal y[tau_k, ..., tau_{k-j}]
