@@ -22,7 +22,13 @@ struct SquareRegression {
 namespace detail {
 
 /// The largest run-time row count normal_equations_into() dispatches to a fixed-size product.
+/// Without SIMD (a Cortex-M4F) Eigen's run-time-length dot product is a plain loop: the
+/// fixed-size products would gain little there and cost flash (43.8 -> 57.2 kB for pmsm).
+#ifdef EIGEN_VECTORIZE
 inline constexpr int max_unrolled_rows = 8;
+#else
+inline constexpr int max_unrolled_rows = 0;
+#endif
 
 // Inlined by force: a call left standing costs more than these products at small sizes.
 template <typename DP, typename DY, typename DM, typename DN>
@@ -49,9 +55,9 @@ template <int First, int Last, typename DP, typename DY, typename DM, typename D
 /// M = Phi^T Phi and N = Phi^T Y of a (possibly tall) stack Y = Phi theta, written into m (q x q)
 /// and n (q x 1), which may be blocks. Each entry is one dot product of two columns, so M is
 /// exactly symmetric. A stack whose row count is set at run time but bounded at compile time by at
-/// most 8 rows (a filter bank's stack) takes the fixed-size product of its actual row count, which
-/// Eigen unrolls; the run-time-length dot products cost several times the instructions at these
-/// sizes.
+/// most detail::max_unrolled_rows (a filter bank's stack) takes the fixed-size product of its
+/// actual row count, which Eigen unrolls: with SIMD the run-time-length dot products, peeling and
+/// all, cost about 33 instructions per entry at 3 or 4 rows (pmsm_update 3350 -> 2747).
 template <typename DP, typename DY, typename DM, typename DN>
 [[gnu::always_inline]] inline void normal_equations_into(const Eigen::MatrixBase<DP>& phi,
                                                          const Eigen::MatrixBase<DY>& y,
