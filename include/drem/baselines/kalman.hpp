@@ -96,13 +96,9 @@ class Kalman {
     first_ = false;
     Vec& theta = est_.theta;
     for (Eigen::Index r = 0; r < phi.rows(); ++r) {
-      pphi_.noalias() = p_ * phi.row(r).transpose();
-      const S denom = cfg_.measurement_noise + phi.row(r).dot(pphi_);
-      const S e = y(r) - phi.row(r).dot(theta);
-      theta += pphi_ * (e / denom);
-      p_.noalias() -= (pphi_ / denom) * pphi_.transpose();
+      correct_by_row(theta, p_, pphi_, phi.row(r), S(y(r)), cfg_.measurement_noise);
     }
-    p_ = S(0.5) * (p_ + p_.transpose()).eval();
+    symmetrize(p_);
     ++est_.samples;
     est_.accepted = true;
     return est_;

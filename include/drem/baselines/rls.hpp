@@ -82,15 +82,11 @@ class Rls {
     Vec& theta = est_.theta;
     for (Eigen::Index r = 0; r < phi.rows(); ++r) {
       const S lambda = r == 0 ? cfg_.forgetting : S(1);
-      pphi_.noalias() = p_ * phi.row(r).transpose();
-      const S denom = lambda + phi.row(r).dot(pphi_);
-      const S e = y(r) - phi.row(r).dot(theta);
-      theta += pphi_ * (e / denom);
-      p_.noalias() -= (pphi_ / denom) * pphi_.transpose();
+      correct_by_row(theta, p_, pphi_, phi.row(r), S(y(r)), lambda);
       if (lambda != S(1)) p_ /= lambda;
     }
     if (phi.rows() == 0 && cfg_.forgetting != S(1)) p_ /= cfg_.forgetting;
-    p_ = S(0.5) * (p_ + p_.transpose()).eval();
+    symmetrize(p_);
     ++est_.samples;
     est_.accepted = true;
     return est_;
