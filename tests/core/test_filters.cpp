@@ -304,7 +304,9 @@ TEST(NeumaierSum, keeps_what_terms_larger_than_the_sum_would_lose) {
   for (int k = 0; k < n; ++k) {
     const float x = float((sign(gen) < 0 ? -1.0 : 1.0) * std::pow(10.0, mag(gen)));
     f.add(x);
-    exact += double(x);  // exact enough: 29 more bits than float
+    // The double sum's own error, at most n 2^-53 sum|x| (2e-12 sum|x|), is 30 times below
+    // the bound's n u^2 sum|x| term (7e-11 sum|x|): it cannot decide the comparison.
+    exact += double(x);
     abs_sum += std::abs(double(x));
   }
   const double u = std::numeric_limits<float>::epsilon() / 2;

@@ -57,7 +57,8 @@ template <int First, int Last, typename DP, typename DY, typename DM, typename D
 /// exactly symmetric. A stack whose row count is set at run time but bounded at compile time by at
 /// most detail::max_unrolled_rows (a filter bank's stack) takes the fixed-size product of its
 /// actual row count, which Eigen unrolls: with SIMD the run-time-length dot products, peeling and
-/// all, cost about 33 instructions per entry at 3 or 4 rows (pmsm_update 3350 -> 2747).
+/// all, cost about 33 instructions per entry at 3 or 4 rows (this alone took pmsm_update from
+/// 3350 to 2747 instructions).
 template <typename DP, typename DY, typename DM, typename DN>
 [[gnu::always_inline]] inline void normal_equations_into(const Eigen::MatrixBase<DP>& phi,
                                                          const Eigen::MatrixBase<DY>& y,

@@ -42,6 +42,7 @@
 #include "drem/models/timevarying/config.hpp"
 #include "drem/models/timevarying/filter_bank.hpp"
 #include "drem/regression/mixing.hpp"
+#include "drem/regression/regression.hpp"
 #include "drem/signal/step_clock.hpp"
 
 namespace dremlib::timevarying {
@@ -157,8 +158,7 @@ class Estimator {
       if (extend_) {
         extend(h);
       } else {
-        m_.noalias() = bank_.phi().transpose().lazyProduct(bank_.phi());
-        n_.noalias() = bank_.phi().transpose().lazyProduct(bank_.y());
+        normal_equations_into(bank_.phi(), bank_.y(), m_, n_);
       }
       delta = mix_into(m_, n_, z_);
     }
