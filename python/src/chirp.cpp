@@ -23,6 +23,7 @@
 
 #include "bindings.hpp"
 #include "drem/models/chirp/estimator.hpp"
+#include "models/columns.hpp"
 
 namespace drempy {
 
@@ -31,8 +32,12 @@ namespace {
 namespace chirp = dremlib::chirp;
 using Est = chirp::Estimator<double>;
 
-constexpr std::array<const char*, 11> columns = {
-    "t", "A", "omega0", "phi", "theta1", "theta2", "theta3", "delta", "settled", "w", "anchor"};
+namespace columns = dremcli::columns;
+constexpr std::size_t ncols = 1 + columns::chirp.size();  // t, then the drem command's columns
+constexpr std::size_t settled_col = 1 + columns::chirp_settled;
+const char* name(std::size_t j) {
+  return j == 0 ? "t" : columns::chirp[j - 1];
+}
 
 Eigen::Vector3d vec3(const py::handle& h, const char* key) {
   const auto v = h.cast<std::vector<double>>();
@@ -95,11 +100,12 @@ class Stream {
   }
 
   py::tuple update(double t, double y) {
-    std::array<double, 11> row{};
+    std::array<double, ncols> row{};
     if (const char* why = step(t, y, row)) throw py::value_error(reason(why, t, y));
-    py::tuple out(columns.size());
+    py::tuple out(ncols);
     for (std::size_t j = 0; j < row.size(); ++j) {
-      out[j] = j == 8 ? py::object(py::bool_(row[j] != 0)) : py::object(py::float_(row[j]));
+      out[j] =
+          j == settled_col ? py::object(py::bool_(row[j] != 0)) : py::object(py::float_(row[j]));
     }
     return out;
   }
@@ -112,8 +118,8 @@ class Stream {
     const auto n = static_cast<std::size_t>(t.shape(0));
     const std::size_t rows = decimated(n, every);
     std::vector<Array> out;
-    std::array<double*, 11> ptr{};
-    for (std::size_t j = 0; j < columns.size(); ++j) {
+    std::array<double*, ncols> ptr{};
+    for (std::size_t j = 0; j < ncols; ++j) {
       out.emplace_back(static_cast<py::ssize_t>(rows));
       ptr[j] = out.back().mutable_data();
     }
@@ -124,7 +130,7 @@ class Stream {
     std::size_t bad = 0;
     {
       py::gil_scoped_release release;
-      std::array<double, 11> row{};
+      std::array<double, ncols> row{};
       std::size_t k = 0;
       for (std::size_t i = 0; i < n; ++i) {
         why = step(tp[i], yp[i], row);
@@ -143,11 +149,12 @@ class Stream {
     }
     {
       auto s = settled.mutable_unchecked<1>();
-      for (std::size_t k = 0; k < rows; ++k) s(static_cast<py::ssize_t>(k)) = ptr[8][k] != 0;
+      for (std::size_t k = 0; k < rows; ++k)
+        s(static_cast<py::ssize_t>(k)) = ptr[settled_col][k] != 0;
     }
     py::dict d;
-    for (std::size_t j = 0; j < columns.size(); ++j) {
-      d[columns[j]] = j == 8 ? py::object(settled) : py::object(out[j]);
+    for (std::size_t j = 0; j < ncols; ++j) {
+      d[name(j)] = j == settled_col ? py::object(settled) : py::object(out[j]);
     }
     return d;
   }
@@ -157,7 +164,7 @@ class Stream {
 
  private:
   // One sample into row; nullptr when taken, else why not (state unchanged). No GIL needed.
-  const char* step(double t, double y, std::array<double, 11>& row) {
+  const char* step(double t, double y, std::array<double, ncols>& row) {
     if (!est_) {  // t0 = the first sample's t, as in the CLI
       if (!std::isfinite(t) || !std::isfinite(y))
         return chirp::to_string(chirp::Status::non_finite);
@@ -170,17 +177,8 @@ class Stream {
     if (e.status != chirp::Status::ok && e.status != chirp::Status::out_of_range) {
       return chirp::to_string(e.status);
     }
-    row = {static_cast<double>(e.t),
-           e.A,
-           e.omega0,
-           e.phi,
-           e.theta(0),
-           e.theta(1),
-           e.theta(2),
-           e.delta,
-           e.settled ? 1.0 : 0.0,
-           e.w,
-           static_cast<double>(e.anchor)};
+    row[0] = static_cast<double>(e.t);
+    columns::chirp_row(e, std::span(row).subspan<1>());
     return nullptr;
   }
 
@@ -211,7 +209,7 @@ class Stream {
 
 void bind_chirp(py::module_& m) {
   py::list cols;
-  for (const char* c : columns) cols.append(c);
+  for (std::size_t j = 0; j < ncols; ++j) cols.append(name(j));
   m.attr("columns") = py::tuple(cols);
   py::class_<Stream>(m, "Estimator", "dremlib::chirp::Estimator<double> (see drem.chirp)")
       .def(py::init<const py::dict&>(), py::arg("config"))

@@ -19,6 +19,7 @@
 
 #include "bindings.hpp"
 #include "drem/models/pmsm/estimator.hpp"
+#include "models/columns.hpp"
 
 namespace drempy {
 
@@ -28,19 +29,12 @@ namespace pmsm = dremlib::pmsm;
 namespace mech = dremlib::mechanical;
 using Est = pmsm::Estimator<double>;
 using Cfg = pmsm::Config<double>;
-constexpr std::size_t ncols = 11;
-
-constexpr std::array<const char*, ncols> columns = {"t",
-                                                    "R",
-                                                    "L",
-                                                    "lambda_m",
-                                                    "j",
-                                                    "f",
-                                                    "tau_L",
-                                                    "stage1_w",
-                                                    "stage2_w",
-                                                    "stage1_converged",
-                                                    "stage2_converged"};
+namespace columns = dremcli::columns;
+constexpr std::size_t ncols = 1 + columns::pmsm.size();  // t, then the drem command's columns
+constexpr std::size_t first_flag = 1 + columns::pmsm_first_flag;
+const char* name(std::size_t j) {
+  return j == 0 ? "t" : columns::pmsm[j - 1];
+}
 
 dremlib::Hold hold(const py::handle& v, const std::string& key) {
   const auto s = v.cast<std::string>();
@@ -199,7 +193,8 @@ class Stream {
     if (const char* why = step({t, theta, ia, ib, ua, ub}, row)) throw py::value_error(why);
     py::tuple out(ncols);
     for (std::size_t j = 0; j < ncols; ++j) {
-      out[j] = j >= 9 ? py::object(py::bool_(row[j] != 0)) : py::object(py::float_(row[j]));
+      out[j] =
+          j >= first_flag ? py::object(py::bool_(row[j] != 0)) : py::object(py::float_(row[j]));
     }
     return out;
   }
@@ -247,10 +242,10 @@ class Stream {
     }
     py::dict d;
     for (std::size_t j = 0; j < ncols; ++j) {
-      if (j >= 9) {
-        d[columns[j]] = py::array(out[j]).attr("astype")("bool");
+      if (j >= first_flag) {
+        d[name(j)] = py::array(out[j]).attr("astype")("bool");
       } else {
-        d[columns[j]] = out[j];
+        d[name(j)] = out[j];
       }
     }
     return d;
@@ -262,17 +257,8 @@ class Stream {
     if (e.status != pmsm::SampleStatus::accepted && e.status != pmsm::SampleStatus::first) {
       return mech::to_string(e.status);
     }
-    row = {e.t,
-           e.R,
-           e.L,
-           e.lambda_m,
-           e.j,
-           e.f,
-           e.tau_L,
-           e.stage1.w,
-           e.stage2.w,
-           e.stage1.converged ? 1.0 : 0.0,
-           e.stage2.converged ? 1.0 : 0.0};
+    row[0] = e.t;
+    columns::pmsm_row(e, std::span(row).subspan<1>());
     return nullptr;
   }
 
@@ -284,7 +270,7 @@ class Stream {
 
 void bind_pmsm(py::module_& m) {
   py::list cols;
-  for (const char* c : columns) cols.append(c);
+  for (std::size_t j = 0; j < ncols; ++j) cols.append(name(j));
   m.attr("columns") = py::tuple(cols);
   py::class_<Stream>(m, "Estimator", "dremlib::pmsm::Estimator<double> (see drem.pmsm)")
       .def(py::init<const py::dict&>(), py::arg("config"))

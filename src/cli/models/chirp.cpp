@@ -13,6 +13,7 @@
 
 #include "drem/models/chirp/estimator.hpp"
 #include "model.hpp"
+#include "models/columns.hpp"
 #include "text.hpp"
 
 namespace dremcli {
@@ -34,7 +35,7 @@ class Chirp final : public Model {
 
   std::vector<std::string> inputs() const override { return {"y"}; }
   std::vector<std::string> outputs() const override {
-    return {"A", "omega0", "phi", "theta1", "theta2", "theta3", "delta", "settled", "w", "anchor"};
+    return {columns::chirp.begin(), columns::chirp.end()};
   }
 
   RowError update(double t, std::span<const double> in, std::span<double> out) override {
@@ -56,16 +57,7 @@ class Chirp final : public Model {
       default:
         return std::string("sample rejected: ") + dremlib::chirp::to_string(e.status);
     }
-    out[0] = e.A;
-    out[1] = e.omega0;
-    out[2] = e.phi;
-    out[3] = e.theta(0);
-    out[4] = e.theta(1);
-    out[5] = e.theta(2);
-    out[6] = e.delta;
-    out[7] = e.settled ? 1.0 : 0.0;
-    out[8] = e.w;
-    out[9] = e.anchor;
+    columns::chirp_row(e, out.first<columns::chirp.size()>());
     return std::nullopt;
   }
 

@@ -6,6 +6,7 @@
 // The keys are those of pmsm.hpp; the library's dremlib::pmsm::Estimator does the work.
 #include <memory>
 
+#include "columns.hpp"
 #include "drem/models/pmsm/estimator.hpp"
 #include "model.hpp"
 #include "pmsm.hpp"
@@ -22,16 +23,7 @@ class Pmsm final : public Model {
     return {"theta", "i_alpha", "i_beta", "u_alpha", "u_beta"};
   }
   std::vector<std::string> outputs() const override {
-    return {"R",
-            "L",
-            "lambda_m",
-            "j",
-            "f",
-            "tau_L",
-            "stage1_w",
-            "stage2_w",
-            "stage1_converged",
-            "stage2_converged"};
+    return {columns::pmsm.begin(), columns::pmsm.end()};
   }
 
   RowError update(double t, std::span<const double> in, std::span<double> out) override {
@@ -40,16 +32,7 @@ class Pmsm final : public Model {
     if (e.status != SampleStatus::accepted && e.status != SampleStatus::first) {
       return std::string(dremlib::mechanical::to_string(e.status));
     }
-    out[0] = e.R;
-    out[1] = e.L;
-    out[2] = e.lambda_m;
-    out[3] = e.j;
-    out[4] = e.f;
-    out[5] = e.tau_L;
-    out[6] = e.stage1.w;
-    out[7] = e.stage2.w;
-    out[8] = e.stage1.converged ? 1.0 : 0.0;
-    out[9] = e.stage2.converged ? 1.0 : 0.0;
+    columns::pmsm_row(e, out.first<columns::pmsm.size()>());
     return std::nullopt;
   }
 
