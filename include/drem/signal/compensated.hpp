@@ -30,8 +30,8 @@ inline void compensated_add(S& hi, S& lo, S inc) {
 /// A running sum with Neumaier's compensation (Kahan-Babuska): each add takes the exact error of
 /// sum + x by Fast2Sum on whichever of the two is larger, so value() stays within a few ulps of
 /// the exact sum also where a term exceeds the sum so far (the integral of a signal that crosses
-/// zero, the sum of gaps from an empty start), which compensated_add() does not cover. One branch
-/// per add.
+/// zero, the sum of gaps from an empty start), which compensated_add() does not cover. The larger
+/// of the two is picked by a select, not a branch.
 template <typename S>
 class NeumaierSum {
  public:
