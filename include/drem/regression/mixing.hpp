@@ -116,55 +116,105 @@ typename D::Scalar svd_adjugate(const Eigen::MatrixBase<D>& a, R* r) {
   return sign * prod;
 }
 
+/// The formula for a q x q matrix: its own closed form for q <= 4, the SVD (5) beyond.
+constexpr int formula(int q) {
+  return q <= 4 ? q : 5;
+}
+
+/// det(M) by formula F (formula(q) for a q x q M).
+template <int F, typename D>
+typename D::Scalar determinant_by(const Eigen::MatrixBase<D>& m) {
+  using Plain = typename D::PlainObject;
+  if constexpr (F == 0) {
+    return typename D::Scalar(1);
+  } else if constexpr (F == 1) {
+    return m(0, 0);
+  } else if constexpr (F == 2) {
+    return det2(m);
+  } else if constexpr (F == 3) {
+    return det3(m);
+  } else if constexpr (F == 4) {
+    return adj4(m, static_cast<Plain*>(nullptr));
+  } else {
+    return svd_adjugate(m, static_cast<Plain*>(nullptr));
+  }
+}
+
+/// r = adj(M) by formula F.
+template <int F, typename D, typename R>
+void adjugate_by(const Eigen::MatrixBase<D>& m, R& r) {
+  using S = typename D::Scalar;
+  if constexpr (F == 1) {
+    r(0, 0) = S(1);
+  } else if constexpr (F == 2) {
+    r(0, 0) = m(1, 1);
+    r(0, 1) = -m(0, 1);
+    r(1, 0) = -m(1, 0);
+    r(1, 1) = m(0, 0);
+  } else if constexpr (F == 3) {
+    adj3(m, r);
+  } else if constexpr (F == 4) {
+    adj4(m, &r);
+  } else if constexpr (F == 5) {
+    svd_adjugate(m, &r);
+  }
+}
+
 }  // namespace detail
+
+// For a compile-time size the formula is chosen at compile time, so the formulas of other sizes
+// (the SVD above all, the costliest template of the library to compile) are not instantiated;
+// for a runtime size, by a switch on q.
 
 /// det(M) by closed forms for q <= 4, by the SVD beyond.
 template <typename D>
 typename D::Scalar determinant(const Eigen::MatrixBase<D>& m) {
-  using Plain = typename D::PlainObject;
-  switch (m.rows()) {
-    case 0:
-      return typename D::Scalar(1);
-    case 1:
-      return m(0, 0);
-    case 2:
-      return detail::det2(m);
-    case 3:
-      return detail::det3(m);
-    case 4:
-      return detail::adj4(m, static_cast<Plain*>(nullptr));
-    default:
-      return detail::svd_adjugate(m, static_cast<Plain*>(nullptr));
+  if constexpr (D::RowsAtCompileTime != Eigen::Dynamic) {
+    return detail::determinant_by<detail::formula(D::RowsAtCompileTime)>(m);
+  } else {
+    switch (m.rows()) {
+      case 0:
+        return detail::determinant_by<0>(m);
+      case 1:
+        return detail::determinant_by<1>(m);
+      case 2:
+        return detail::determinant_by<2>(m);
+      case 3:
+        return detail::determinant_by<3>(m);
+      case 4:
+        return detail::determinant_by<4>(m);
+      default:
+        return detail::determinant_by<5>(m);
+    }
   }
 }
 
 /// adj(M), the transpose of the cofactor matrix; adj(M) M = M adj(M) = det(M) I.
 template <typename D>
 typename D::PlainObject adjugate(const Eigen::MatrixBase<D>& m) {
-  using Plain = typename D::PlainObject;
-  using S = typename D::Scalar;
-  Plain r(m.rows(), m.cols());
-  switch (m.rows()) {
-    case 0:
-      break;
-    case 1:
-      r(0, 0) = S(1);
-      break;
-    case 2:
-      r(0, 0) = m(1, 1);
-      r(0, 1) = -m(0, 1);
-      r(1, 0) = -m(1, 0);
-      r(1, 1) = m(0, 0);
-      break;
-    case 3:
-      detail::adj3(m, r);
-      break;
-    case 4:
-      detail::adj4(m, &r);
-      break;
-    default:
-      detail::svd_adjugate(m, &r);
-      break;
+  typename D::PlainObject r(m.rows(), m.cols());
+  if constexpr (D::RowsAtCompileTime != Eigen::Dynamic) {
+    detail::adjugate_by<detail::formula(D::RowsAtCompileTime)>(m, r);
+  } else {
+    switch (m.rows()) {
+      case 0:
+        break;
+      case 1:
+        detail::adjugate_by<1>(m, r);
+        break;
+      case 2:
+        detail::adjugate_by<2>(m, r);
+        break;
+      case 3:
+        detail::adjugate_by<3>(m, r);
+        break;
+      case 4:
+        detail::adjugate_by<4>(m, r);
+        break;
+      default:
+        detail::adjugate_by<5>(m, r);
+        break;
+    }
   }
   return r;
 }
@@ -184,15 +234,24 @@ typename DM::Scalar mix_same_size(const Eigen::MatrixBase<DM>& m, const Eigen::M
                                   Eigen::MatrixBase<DZ>& z) {
   const typename DM::PlainObject adj = adjugate(m);
   z.derived().noalias() = adj * n;
-  switch (m.rows()) {
-    case 1:
-      return m(0, 0);
-    case 2:
-    case 3:
-    case 4:
-      return adj.row(0).dot(m.col(0));  // first column's Laplace expansion
-    default:
-      return determinant(m);
+  constexpr int Q = DM::RowsAtCompileTime;
+  if constexpr (Q == 1) {
+    return m(0, 0);
+  } else if constexpr (Q >= 2 && Q <= 4) {
+    return adj.row(0).dot(m.col(0));  // first column's Laplace expansion
+  } else if constexpr (Q != Eigen::Dynamic) {
+    return determinant(m);
+  } else {
+    switch (m.rows()) {
+      case 1:
+        return m(0, 0);
+      case 2:
+      case 3:
+      case 4:
+        return adj.row(0).dot(m.col(0));
+      default:
+        return determinant(m);
+    }
   }
 }
 
