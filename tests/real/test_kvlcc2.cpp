@@ -19,7 +19,8 @@ namespace {
 using dremtest::run_drem;
 using Params = std::function<std::array<double, 3>(double)>;
 
-const char* const runs[] = {"zigzag_10_10_p", "zigzag_10_10_s", "zigzag_20_10_p", "zigzag_20_10_s"};
+const char* const zigzags[] = {"zigzag_10_10_p", "zigzag_10_10_s", "zigzag_20_10_p",
+                               "zigzag_20_10_s"};
 
 std::string source(const std::string& rel) {
   return (std::filesystem::path(std::getenv("DREM_SOURCE_DIR")) / rel).string();
@@ -139,12 +140,12 @@ TEST(Kvlcc2, constant_parameters_meet_the_least_squares_baseline) {
   DREM_REQUIRE_REAL_DATA(dir);
   const double measured[] = {81.0, 78.5, 83.3, 82.8};
   for (int i = 0; i < 4; ++i) {
-    SCOPED_TRACE(runs[i]);
-    const auto d = dremtest::read_csv(dir / "kvlcc2_hsva" / (std::string(runs[i]) + ".csv"));
+    SCOPED_TRACE(zigzags[i]);
+    const auto d = dremtest::read_csv(dir / "kvlcc2_hsva" / (std::string(zigzags[i]) + ".csv"));
     const auto ls = least_squares(d);
     const double f_ls = validate(d, [ls](double) { return ls; });
     const auto e =
-        identify(dir / "kvlcc2_hsva", runs[i], "examples/real-data/kvlcc2_constant.toml");
+        identify(dir / "kvlcc2_hsva", zigzags[i], "examples/real-data/kvlcc2_constant.toml");
     const double f = validate(d, constant(e));
     EXPECT_GE(f, f_ls);
     EXPECT_GE(f, measured[i] - 0.2);
@@ -159,12 +160,12 @@ TEST(Kvlcc2, degree_one_generators_fit_the_training_and_the_mirrored_run) {
   DREM_REQUIRE_REAL_DATA(dir);
   const double self[] = {85.9, 75.8, 85.5, 84.8};
   std::vector<dremtest::Table> data, est;
-  for (const char* run : runs) {
+  for (const char* run : zigzags) {
     data.push_back(dremtest::read_csv(dir / "kvlcc2_hsva" / (std::string(run) + ".csv")));
     est.push_back(identify(dir / "kvlcc2_hsva", run, "examples/real-data/kvlcc2_linear.toml"));
   }
   for (int i = 0; i < 4; ++i) {
-    SCOPED_TRACE(runs[i]);
+    SCOPED_TRACE(zigzags[i]);
     EXPECT_GE(validate(data[i], linear(est[i])), self[i] - 0.2);
   }
   EXPECT_GE(validate(data[1], linear(est[0])), 74.7 - 0.2);

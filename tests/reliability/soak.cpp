@@ -251,6 +251,8 @@ int main(int argc, char** argv) {
       n = std::atol(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--max-drift"))
       max_drift = std::atof(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--chirp-max-error"))
+      chirp_max_error = std::atof(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--model"))
       only = argv[i + 1];
     else {
