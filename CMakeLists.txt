@@ -10,6 +10,7 @@ option(DREM_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
 option(DREM_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
 option(DREM_BUILD_CLI "Build the drem command" ${PROJECT_IS_TOP_LEVEL})
 option(DREM_BUILD_PYTHON "Build the Python module (when pybind11 and numpy are found)" ${PROJECT_IS_TOP_LEVEL})
+option(DREM_UNITY_TESTS "Compile each test binary's sources as one translation unit (docs/testing.md)" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 include(GNUInstallDirs)
@@ -51,11 +52,15 @@ if(Boost_FOUND)
   target_link_libraries(drem_sim INTERFACE drem::drem Boost::headers)
 endif()
 
-if(DREM_BUILD_CLI AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/CMakeLists.txt)
+if(DREM_BUILD_CLI)
+  if(NOT TARGET drem::sim)
+    message(FATAL_ERROR "the drem command's scenarios need Boost.Odeint: apt-get install libboost-dev "
+      "(or configure with -DDREM_BUILD_CLI=OFF)")
+  endif()
   add_subdirectory(src/cli)
 endif()
 
-if(DREM_BUILD_PYTHON AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/python/CMakeLists.txt)
+if(DREM_BUILD_PYTHON)
   add_subdirectory(python)
 endif()
 
@@ -64,6 +69,6 @@ if(DREM_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-if(DREM_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+if(DREM_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

@@ -33,34 +33,23 @@ message(STATUS "drem Python module: pybind11 ${pybind11_VERSION}, Python ${Pytho
 
 set(drem_py_dir ${PROJECT_BINARY_DIR}/python/drem)
 
-set(drem_py_sources src/module.cpp src/chirp.cpp)
-# Models whose headers may still be arriving: bound when present.
-if(EXISTS ${PROJECT_SOURCE_DIR}/include/drem/models/pmsm/estimator.hpp)
-  list(APPEND drem_py_sources src/pmsm.cpp)
-  set(drem_py_defs DREM_PY_PMSM)
-endif()
 # drem.timevarying runs the drem command's own adapter (src/cli/models/timevarying.cpp: config keys,
-# muparser regressor expressions, output columns) with its ConfigReader (src/cli/config.cpp), so
-# both are compiled into the extension; they need toml++ and muparser, as the command does.
-set(drem_cli_dir ${PROJECT_SOURCE_DIR}/src/cli)
-if(EXISTS ${drem_cli_dir}/models/timevarying.cpp
-   AND EXISTS ${PROJECT_SOURCE_DIR}/include/drem/models/timevarying/estimator.hpp)
-  find_package(tomlplusplus QUIET)
-  find_package(muparser QUIET)
-  if(tomlplusplus_FOUND AND muparser_FOUND)
-    list(APPEND drem_py_sources src/timevarying.cpp ${drem_cli_dir}/config.cpp
-      ${drem_cli_dir}/models/timevarying.cpp)
-    list(APPEND drem_py_defs DREM_PY_TIMEVARYING)
-    set(drem_py_libs tomlplusplus::tomlplusplus muparser::muparser)
-  else()
-    message(STATUS "drem Python module: drem.timevarying skipped (toml++ or muparser not found; "
-      "apt-get install libtomlplusplus-dev libmuparser-dev)")
-  endif()
+# muparser regressor expressions, output columns) with its ConfigReader: it links the command's
+# library drem_cli (compiled once, position-independent), so it is bound when the command is built.
+set(drem_py_sources src/module.cpp src/chirp.cpp src/pmsm.cpp)
+if(TARGET drem_cli)
+  list(APPEND drem_py_sources src/timevarying.cpp)
+  set(drem_py_defs DREM_PY_TIMEVARYING)
+  set(drem_py_libs drem_cli)
+else()
+  message(STATUS "drem Python module: drem.timevarying skipped (it needs the drem command's "
+    "library: DREM_BUILD_CLI=ON)")
 endif()
 # NO_EXTRAS: no LTO (a handful of translation units; it only adds link time and lto-wrapper noise).
 pybind11_add_module(_drem MODULE NO_EXTRAS ${drem_py_sources})
 target_compile_definitions(_drem PRIVATE ${drem_py_defs})
-target_include_directories(_drem PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${drem_cli_dir})
+target_include_directories(_drem PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src
+  ${PROJECT_SOURCE_DIR}/src/cli)
 target_link_libraries(_drem PRIVATE drem::drem drem_warnings ${drem_py_libs})
 set_target_properties(_drem PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${drem_py_dir})
 

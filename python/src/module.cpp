@@ -5,10 +5,8 @@ PYBIND11_MODULE(_drem, m) {
   m.doc() = "C++ core of the drem package (use drem.chirp, ... rather than this module)";
   auto chirp = m.def_submodule("chirp", "dremlib::chirp: y = A sin(omega0 t^n + phi)");
   drempy::bind_chirp(chirp);
-#ifdef DREM_PY_PMSM
   auto pmsm = m.def_submodule("pmsm", "dremlib::pmsm: surface PMSM, R, L, lambda_m, j, f, tau_L");
   drempy::bind_pmsm(pmsm);
-#endif
 #ifdef DREM_PY_TIMEVARYING
   auto tv = m.def_submodule(
       "timevarying", "dremlib::timevarying through the drem command's adapter: a_k(t) of y'");

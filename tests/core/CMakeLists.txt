@@ -1,3 +1,5 @@
+# The header-only core: filters, mixing, generators, estimators, Kreisselmeier, properties, and
+# the real-time discipline (no heap allocation in any update(): operator new is counted).
 drem_add_test(drem_core_tests
   test_filters.cpp
   test_mixing.cpp
@@ -6,18 +8,13 @@ drem_add_test(drem_core_tests
   test_kreisselmeier.cpp
   test_properties.cpp
   test_step_clock.cpp
-  test_lag_chain_holds.cpp)
+  test_lag_chain_holds.cpp
+  test_no_allocation.cpp)
 
-# The real-time discipline: no heap allocation in any update() (operator new is counted).
-drem_add_test(drem_no_allocation_tests test_no_allocation.cpp)
-
-# The core must compile and run without exceptions or RTTI.
-add_executable(drem_no_exceptions_rtti no_exceptions_rtti.cpp)
-target_link_libraries(drem_no_exceptions_rtti PRIVATE drem::drem drem_warnings)
-target_compile_options(drem_no_exceptions_rtti PRIVATE -fno-exceptions -fno-rtti)
-add_test(NAME core.compiles_and_runs_without_exceptions_or_rtti COMMAND drem_no_exceptions_rtti)
+drem_add_no_exceptions_rtti_check(core no_exceptions_rtti.cpp)
 
 # An installed drem is found by find_package from a consumer project.
-add_test(NAME core.installed_package_is_found_by_a_consumer_project
-  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
-          -P ${PROJECT_SOURCE_DIR}/tests/consumer/run.cmake)
+drem_add_program_test(core.installed_package_is_found_by_a_consumer_project ${CMAKE_COMMAND}
+  -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
+  -P ${PROJECT_SOURCE_DIR}/tests/consumer/run.cmake
+  COST 6)

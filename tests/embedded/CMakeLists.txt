@@ -20,8 +20,9 @@ target_include_directories(drem_embedded_host PRIVATE ${PROJECT_SOURCE_DIR}/embe
 target_compile_definitions(drem_embedded_host PRIVATE DREM_SAMPLES_INC="${samples_inc}")
 target_compile_options(drem_embedded_host PRIVATE -fno-exceptions -fno-rtti -ffp-contract=off)
 
-add_test(NAME embedded.cortex_m4_float_estimates_match_the_host_float_build
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run.sh ${PROJECT_SOURCE_DIR}
-          ${CMAKE_CURRENT_BINARY_DIR}/m4 $<TARGET_FILE:drem_embedded_record>
-          $<TARGET_FILE:drem_embedded_host>)
-set_tests_properties(embedded.cortex_m4_float_estimates_match_the_host_float_build PROPERTIES TIMEOUT 900)
+# The cross build and the qemu run take about 15 s: started first.
+drem_add_program_test(embedded.cortex_m4_float_estimates_match_the_host_float_build
+  bash ${CMAKE_CURRENT_SOURCE_DIR}/run.sh ${PROJECT_SOURCE_DIR}
+  ${CMAKE_CURRENT_BINARY_DIR}/m4 $<TARGET_FILE:drem_embedded_record>
+  $<TARGET_FILE:drem_embedded_host>
+  TIMEOUT 900 COST 15)

@@ -1,20 +1,23 @@
 # Reliability (docs/reliability.md): the estimators and models at the edges of floating point,
-# with lost excitation, bad samples and repeated or missing time stamps; the soak program.
-drem_add_test(reliability_core_edges_tests test_core_edges.cpp)
-drem_add_test(reliability_model_edges_tests test_model_edges.cpp)
-
-# drem estimate on broken files (needs the command).
+# with lost excitation, bad samples and repeated or missing time stamps; drem estimate on broken
+# files (when the command is built); the soak program.
+set(drem_reliability_sources test_core_edges.cpp test_model_edges.cpp)
 if(TARGET drem)
-  drem_add_test(reliability_broken_files_tests test_broken_files.cpp)
-  target_compile_definitions(reliability_broken_files_tests PRIVATE DREM_EXE="$<TARGET_FILE:drem>")
-  target_include_directories(reliability_broken_files_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/cli)
-  add_dependencies(reliability_broken_files_tests drem)
+  drem_add_test(reliability_tests ${drem_reliability_sources} test_broken_files.cpp UNITY RUNS_DREM)
+else()
+  drem_add_test(reliability_tests ${drem_reliability_sources} UNITY)
 endif()
 
-# Soak (docs/reliability.md): 1e6 updates of each model in the tests (the docs report 1e8). A
-# release-build test: the asan preset leaves it out.
+# Soak (docs/reliability.md): 1e6 updates of each model in the default run; 1e8 updates of each
+# stationary model (timevarying, mechanical, pmsm: 30 to 80 s each) labelled slow, run by
+# `scripts/test --long`. The chirp's 1e8 figure is a sampling limit, not a drift
+# (docs/reliability.md); its long record is drem_chirp_long_record_tests.
 add_executable(reliability_soak soak.cpp)
 target_link_libraries(reliability_soak PRIVATE drem::drem drem_warnings)
 target_include_directories(reliability_soak PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
-add_test(NAME reliability.soak_1e6_updates_per_model COMMAND reliability_soak --updates 1000000)
-set_tests_properties(reliability.soak_1e6_updates_per_model PROPERTIES TIMEOUT 600)
+drem_add_program_test(reliability.soak_1e6_updates_per_model reliability_soak --updates 1000000
+  TIMEOUT 600)
+foreach(model timevarying mechanical pmsm)
+  drem_add_program_test(reliability.soak_1e8_updates_${model} reliability_soak
+    --updates 100000000 --model ${model} LABELS slow TIMEOUT 1800 COST 80)
+endforeach()
