@@ -26,6 +26,15 @@ target_include_directories(drem_core INTERFACE
 target_link_libraries(drem_core INTERFACE Eigen3::Eigen)
 target_compile_features(drem_core INTERFACE cxx_std_20)
 
+# GCC collects garbage whenever its heap has grown by a share fixed from the machine's memory;
+# the project's translation units, Eigen and model templates, grow heaps of 1 to 2 GB, so it
+# collects many times over. Collecting from 1 GB on gives the same object code 10 to 15 % sooner
+# for the heavy units, at up to a quarter more memory per compiler (docs/testing.md).
+option(DREM_GCC_LESS_GC "Compile with GCC's garbage collector started at 1 GB" ON)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND DREM_GCC_LESS_GC)
+  add_compile_options(--param=ggc-min-expand=100 --param=ggc-min-heapsize=1048576)
+endif()
+
 # Warnings for the project's own targets (not exported to consumers).
 add_library(drem_warnings INTERFACE)
 target_compile_options(drem_warnings INTERFACE -Wall -Wextra -Wpedantic)
