@@ -3,7 +3,9 @@ add_executable(drem_bench bench_core.cpp)
 target_link_libraries(drem_bench PRIVATE drem::drem drem::sim drem_warnings benchmark::benchmark_main)
 set_target_properties(drem_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 
-# The same workloads, N updates at a time, for instruction counts (bench/callgrind.sh).
-add_executable(drem_count count_instructions.cpp)
+# The same workloads, N updates at a time, for instruction counts: bench/callgrind.sh builds it
+# when it runs (not part of `all`: its workloads are drem_bench's, which every build compiles,
+# and compiling them again takes 90 s of CPU that no test needs).
+add_executable(drem_count EXCLUDE_FROM_ALL count_instructions.cpp)
 target_link_libraries(drem_count PRIVATE drem::drem drem::sim drem_warnings)
 set_target_properties(drem_count PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

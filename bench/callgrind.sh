@@ -5,6 +5,7 @@ set -euo pipefail
 build=${1:-build/release}
 n=${2:-20000}
 count="$build/bench/drem_count"
+cmake --build "$build" --target drem_count > /dev/null
 ir() {
   valgrind --tool=callgrind --callgrind-out-file=/dev/null "$count" "$1" "$2" 2>&1 |
     sed -n 's/.*Collected : *\([0-9]*\).*/\1/p'
