@@ -41,6 +41,18 @@ target_link_libraries(drem_cli
 target_compile_definitions(drem_cli PRIVATE
   DREM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   DREM_INSTALL_DATADIR="${CMAKE_INSTALL_DATADIR}")
+# The sources that instantiate the same model compile as one unit (unity groups): a model's
+# adapter with the scenario that drives it (the pmsm group with the mechanical model, its stage
+# 2), and compare with its records. Each group compiles in 55 to 65 % of the time of its parts
+# (docs/testing.md). In a group two files may not define the same name in an anonymous
+# namespace; an adapter that no group lists compiles on its own.
+set_source_files_properties(models/pmsm.cpp scenarios/pmsm.cpp models/mechanical.cpp
+  PROPERTIES UNITY_GROUP pmsm)
+set_source_files_properties(models/timevarying.cpp scenarios/nomoto.cpp
+  PROPERTIES UNITY_GROUP timevarying)
+set_source_files_properties(models/chirp.cpp scenarios/chirp.cpp PROPERTIES UNITY_GROUP chirp)
+set_source_files_properties(compare.cpp compare_records.cpp PROPERTIES UNITY_GROUP compare)
+set_target_properties(drem_cli PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
 
 # The command: target drem, file build/<preset>/drem (the library target is drem_core).
 add_executable(drem main.cpp)

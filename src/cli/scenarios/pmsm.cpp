@@ -162,7 +162,7 @@ class PmsmScenario final : public Simulation {
   double load_;
 };
 
-std::unique_ptr<Simulation> make_pmsm(ConfigReader& r) {
+std::unique_ptr<Simulation> make_pmsm_scenario(ConfigReader& r) {
   const double duration = r.get("duration", 1.0);
   const double rate = r.get("rate", 100e3);
   const auto every = r.get<std::int64_t>("every", 10);
@@ -218,7 +218,7 @@ const ScenarioAdapter& pmsm_scenario() {
       .name = "pmsm",
       .summary = "seed 002: the paper's PMSM drive under FOC, noise, and the two-stage estimator",
       .keys = scenario_keys(),
-      .make = make_pmsm,
+      .make = make_pmsm_scenario,
   };
   return adapter;
 }
