@@ -10,7 +10,8 @@ option(DREM_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
 option(DREM_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
 option(DREM_BUILD_CLI "Build the drem command" ${PROJECT_IS_TOP_LEVEL})
 option(DREM_BUILD_PYTHON "Build the Python module (when pybind11 and numpy are found)" ${PROJECT_IS_TOP_LEVEL})
-option(DREM_UNITY_TESTS "Compile each test binary's sources as one translation unit (docs/testing.md)" ON)
+option(DREM_UNITY_TESTS
+  "Compile the sources of each test binary marked UNITY as one translation unit" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 include(GNUInstallDirs)
@@ -63,8 +64,8 @@ endif()
 
 if(DREM_BUILD_CLI)
   if(NOT TARGET drem::sim)
-    message(FATAL_ERROR "the drem command's scenarios need Boost.Odeint: apt-get install libboost-dev "
-      "(or configure with -DDREM_BUILD_CLI=OFF)")
+    message(FATAL_ERROR "the drem command's scenarios need Boost.Odeint: "
+      "apt-get install libboost-dev (or configure with -DDREM_BUILD_CLI=OFF)")
   endif()
   add_subdirectory(src/cli)
 endif()
