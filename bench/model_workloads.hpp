@@ -63,7 +63,7 @@ class Replay {
 };
 
 /// pmsm_update: both stages with the paper's settings (Config::paper()) on the paper's noisy drive
-/// at 100 kHz (SPEC 4.4); warm-up to 0.41 s (stage 2 starts at 0.4 s), replay of [0.41, 0.45).
+/// at 100 kHz ([Pyrkin2023]); warm-up to 0.41 s (stage 2 starts at 0.4 s), replay of [0.41, 0.45).
 /// Paper = false: the defaults (Config{}, what `drem estimate pmsm` runs) on the same samples.
 template <typename S, bool Paper = true>
 class PmsmUpdate {
@@ -99,7 +99,7 @@ class PmsmUpdate {
   Replay<pmsm::Sample<S>> replay_;
 };
 
-/// chirp_update: the paper's example (seed 001: n = 3, A = 1.5, w0 = 2.1, from t0 = 1 s at
+/// chirp_update: the paper's example ([Korotina2020]: n = 3, A = 1.5, w0 = 2.1, from t0 = 1 s at
 /// 10 kHz) with the default settings; warm-up to 4 s, replay of [4, 8).
 template <typename S>
 class ChirpUpdate {
@@ -127,7 +127,7 @@ class ChirpUpdate {
   Replay<typename Estimator::Sample> replay_;
 };
 
-/// timevarying_update: the Nomoto example (seed 000, scenarios/nomoto.toml) with the paper's
+/// timevarying_update: the Nomoto example ([Dang2021], scenarios/nomoto.toml) with the paper's
 /// settings at 1 kHz; warm-up to 5 s, replay of [5, 10).
 template <typename S>
 class TimevaryingUpdate {
@@ -165,9 +165,9 @@ class TimevaryingUpdate {
   Replay<timevarying::Sample<S>> replay_;
 };
 
-/// Scaling: the mechanical model (seed 002's stage 2, defaults) at 10 kHz on a rotor driven by a
-/// closed-form torque, after `warm` samples: the cost of an update must not depend on how long the
-/// record has run (time stamps t_k = k / 10 kHz grow, the angle grows without bound).
+/// Scaling: the mechanical model ([Pyrkin2023]'s stage 2, defaults) at 10 kHz on a rotor driven
+/// by a closed-form torque, after `warm` samples: the cost of an update must not depend on how long
+/// the record has run (time stamps t_k = k / 10 kHz grow, the angle grows without bound).
 template <typename S>
 class MechanicalAfter {
  public:

@@ -7,7 +7,7 @@ import numpy as np
 
 import drem
 
-# The paper's example (seed 001): n = 3, A = 1.5, omega0 = 2.1, from t0 = 1 s, here at 1 kHz
+# The paper's example ([Korotina2020]): n = 3, A = 1.5, omega0 = 2.1, from t0 = 1 s, here at 1 kHz
 # without noise (on noise see docs/chirp.md).
 n, A, omega0, phi = 3.0, 1.5, 2.1, 0.0
 t = 1.0 + np.arange(7001) / 1000.0

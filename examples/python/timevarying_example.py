@@ -2,7 +2,7 @@
 
     PYTHONPATH=build/release/python /usr/bin/python3 examples/python/timevarying_example.py [out.png]
 
-The paper's example (seed 000; scenarios/nomoto.toml): a = -0.5 t, b = -0.2 t, u = 15, y(0) = 0,
+The paper's example ([Dang2021]; scenarios/nomoto.toml): a = -0.5 t, b = -0.2 t, u = 15, y(0) = 0,
 sampled at 1 kHz for 10 s, the paper's settings. With a file name it also saves the estimates'
 figure (drem.plot).
 """

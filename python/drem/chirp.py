@@ -1,4 +1,5 @@
-"""drem.chirp: A, omega0 and phi of y = A sin(omega0 t^n + phi), n known (seed 001).
+"""drem.chirp: A, omega0 and phi of y = A sin(omega0 t^n + phi), n known
+([Korotina2020]; docs/references.md).
 
 The C++ model ``dremlib::chirp`` (include/drem/models/chirp/, docs/chirp.md), reached as
 ``drem estimate chirp`` reaches it: the same options, the same output columns, the same numbers.

@@ -1,4 +1,5 @@
-"""drem.pmsm: online identification of a surface PMSM (seed 002): R, L, lambda_m, j, f, tau_L.
+"""drem.pmsm: online identification of a surface PMSM ([Pyrkin2023]; docs/references.md):
+R, L, lambda_m, j, f, tau_L.
 
 The C++ model ``dremlib::pmsm`` (include/drem/models/pmsm/, docs/pmsm.md), reached as
 ``drem estimate pmsm`` reaches it: the same options, the same output columns, the same numbers.

@@ -1,4 +1,5 @@
-"""drem.timevarying: parameters a_k(t) of y' = sum_k a_k(t) f_k from known generators (seed 000).
+"""drem.timevarying: parameters a_k(t) of y' = sum_k a_k(t) f_k from known generators
+([Dang2021]; docs/references.md).
 
 The C++ model ``dremlib::timevarying`` (include/drem/models/timevarying/, docs/timevarying.md),
 built by the adapter of ``drem estimate timevarying`` itself (src/cli/models/timevarying.cpp,

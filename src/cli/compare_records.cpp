@@ -149,7 +149,8 @@ std::shared_ptr<ComparisonRecord> chirp_record(
     est.reset();
     for (const auto& s : samples) est.update(s);
   });
-  // x'(t0) = (y, y', omega0^2) at t0 (kappa = n t0^(n-1)): SPEC 3's recovery, with |th3| as the
+  // x'(t0) = (y, y', omega0^2) at t0 (kappa = n t0^(n-1)): [Korotina2020] eqs. 11-12 and drem's
+  // phase (docs/chirp.md), with |th3| as the
   // model's default (no projection); phi on the representative nearest the truth.
   const double kappa = cfg.n * std::pow(cfg.t0, cfg.n - 1);
   const double tau0 = std::pow(cfg.t0, cfg.n);

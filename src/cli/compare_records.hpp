@@ -19,19 +19,19 @@
 
 namespace dremcli {
 
-// seed 000: a(t), b(t) and their derivatives (timevarying, one stage: the stacked banks).
+// [Dang2021]: a(t), b(t) and their derivatives (timevarying, one stage: the stacked banks).
 std::shared_ptr<ComparisonRecord> record_nomoto(const dremlib::sim::NomotoRun& run,
                                                 const dremlib::timevarying::Config<double>& cfg,
                                                 bool noise_free);
 
-// seed 001: A, omega0, phi (chirp; the original regression y = mu^T x(t0), one row).
+// [Korotina2020]: A, omega0, phi (chirp; the original regression y = mu^T x(t0), one row).
 std::shared_ptr<ComparisonRecord> record_chirp(const dremlib::sim::PowerLawChirp& signal, double t0,
                                                double t_end, double rate, double noise_sd,
                                                std::uint64_t seed,
                                                const dremlib::chirp::Config<double>& cfg,
                                                bool noise_free);
 
-// seed 002: R, L, lambda_m (stage 1) and j, f, tau_L (stage 2).
+// [Pyrkin2023]: R, L, lambda_m (stage 1) and j, f, tau_L (stage 2).
 std::shared_ptr<ComparisonRecord> record_pmsm(const dremlib::sim::DriveConfig& drive,
                                               const dremlib::pmsm::Config<double>& cfg,
                                               double duration, double load, bool noise_free);

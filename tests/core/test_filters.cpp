@@ -56,7 +56,7 @@ TEST(ScalarLag, step_equals_continuous_solution_for_both_holds_and_several_h) {
   }
 }
 
-// The generator-coupled bank of seed 000: A = -l I - G^T, two inputs with different holds.
+// The generator-coupled bank of [Dang2021]: A = -l I - G^T, two inputs with different holds.
 TEST(StateSpaceFilter, step_equals_rk4_reference_for_mixed_holds_and_variable_h) {
   Eigen::Matrix3d g;
   g << 0, 1, 0, 0, 0, 1, 0, -4, 0;  // a sinusoid-with-offset generator, omega = 2
@@ -137,7 +137,7 @@ void expect_steps_equal_the_dense_product(const Eigen::Matrix<double, N, N>& a,
 }
 
 TEST(StateSpaceFilter, sparse_steps_equal_the_dense_product_of_the_coefficients) {
-  // A seed-000 bank (l = 2, two degree-1 polynomial generators): A = diag(-l, -(l I + G^T)), one
+  // A [Dang2021] bank (l = 2, two degree-1 polynomial generators): A = diag(-l, -(l I + G^T)), one
   // nonzero per column of B. Rows of [D | Gnow | Gnext]: z 3, q_1 3, q_2 4, q_3 3, q_4 4 = 17
   // nonzeros of 55 (width 4).
   Eigen::Matrix<double, 5, 5> a = Eigen::Matrix<double, 5, 5>::Zero();

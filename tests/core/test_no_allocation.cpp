@@ -14,7 +14,7 @@ void* volatile sink = nullptr;
 template <typename S>
 void run_pipeline_without_allocating() {
   constexpr int Dyn = Eigen::Dynamic;
-  // Seed-000-like: generator-coupled bank, variable h, mixing of a runtime-sized 4 x 4 system.
+  // As in [Dang2021]'s model: generator-coupled bank, variable h, runtime-sized 4 x 4 mixing.
   dremlib::Generator<S, Dyn, 8> gen;
   gen.add_polynomial(1).add_polynomial(1);
   typename dremlib::FiniteTime<S, Dyn, 8>::Config cfg(gen, S(1000));

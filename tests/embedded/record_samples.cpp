@@ -1,6 +1,6 @@
 // Writes the recorded samples the embedded program runs on, as a C++ include (float literals in
 // exponent form, so that host and target read the very same floats): the paper's PMSM drive
-// (SPEC 4.4) at 20 kHz, as a drive's firmware would sample it, with the paper's measurement
+// ([Pyrkin2023]) at 20 kHz, as a drive's firmware would sample it, with the paper's measurement
 // noise, for 0.7 s.
 #include <cstdio>
 

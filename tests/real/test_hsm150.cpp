@@ -26,7 +26,7 @@ dremtest::Table estimate(const std::vector<std::string>& args) {
   return dremtest::parse_csv_text(r.out);
 }
 
-// Defaults, measured torque: the issue asks for j within 15 % and f within 10 % of the catalogue
+// Defaults, measured torque: the target is j within 15 % and f within 10 % of the catalogue
 // at the end of each run. Measured (scripts/real-data): j -11.1, -0.8, -10.7, +12.1 %; f -0.1,
 // -7.4, +6.1, +1.4 %. The bounds are those measurements' largest magnitudes, rounded up by 0.4
 // (j) and 0.1 (f) percentage points.

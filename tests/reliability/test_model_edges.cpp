@@ -151,7 +151,7 @@ ch::Estimate<double, double> run_chirp(double A, long n) {
 }
 
 // 1e+300: Delta and Z overflow, every step is refused (status out_of_range) and the estimate
-// stays finite and not settled (A was once sqrt(x1^2 + ...), which overflowed to inf). 1e-300:
+// stays finite and not settled (A formed as sqrt(x1^2 + ...) would overflow to inf). 1e-300:
 // the unnormalised gain gamma Delta^2 is nothing, not settled. 1e30 .. 1e100: settled and exact.
 TEST(ModelEdges, chirp_amplitudes_of_1e_minus_300_and_1e_300_stay_finite) {
   for (const double A : {1e-300, 1e300}) {
@@ -249,8 +249,7 @@ TEST(ModelEdges, mechanical_stopped_motor_holds_the_estimate_then_resumes) {
 // one step under its first-order holds (docs/reliability.md): accepted, no flag, finite. That
 // step is not what happened: measured, the estimate is off by 7.4e-2 just after and still by
 // 2.3e-2 5.5 s later (no forgetting: the wrong equation stays in the accumulation). This test pins
-// what is guaranteed today (finite, accepted) and prints the damage; gap detection is not in the
-// models yet.
+// what is guaranteed (finite, accepted) and prints the damage; the models do not detect gaps.
 TEST(ModelEdges, mechanical_time_gap_is_taken_as_one_long_step_and_stays_finite) {
   me::Estimator<double> est{me::Config<double>{}};
   const Motion m;

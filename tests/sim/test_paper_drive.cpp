@@ -1,13 +1,14 @@
-// The paper's drive (SPEC 4.4) at 100 kHz without noise against SPEC 4.5's reference figures.
+// The paper's drive ([Pyrkin2023]) at 100 kHz without noise against the reference figures of an
+// independent reimplementation ([Ref-Pyrkin2023], docs/references.md).
 //
-// SPEC 4.5 (an independent reimplementation: RK4 plant at 100 kHz, continuous PI) gives
+// [Ref-Pyrkin2023] (RK4 plant at 100 kHz, continuous PI) gives
 // |i| <= 1.06 A, |u| <= 29 V after the transients and a speed of 16.5 rad/s at t = 1 s. The loops
 // are slow (current bandwidth kp / L = 4 rad/s) and the speed oscillates with a period of about
 // 0.35 s, so the maxima depend on the window: here (digital PI + ZOH at 100 kHz, dopri5 plant)
 //     t in [0.2, 1]: max|i| = 1.163 A, max|u| = 33.67 V   (includes the swing peaking at 0.4 s)
-//     t in [0.5, 1]: max|i| = 1.016 A, max|u| = 29.27 V   (SPEC's figures: -4 %, +1 %)
-//     w(1 s) = 16.5066 rad/s                               (SPEC: 16.5)
-// The paper's own |i| <= 0.85 A, |u| <= 23.5 V are not reproduced by SPEC's model either.
+//     t in [0.5, 1]: max|i| = 1.016 A, max|u| = 29.27 V   (the reference's: -4 %, +1 %)
+//     w(1 s) = 16.5066 rad/s                               (ref.: 16.5)
+// The paper's own |i| <= 0.85 A, |u| <= 23.5 V are not reproduced by the reference either.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// The PMSM right-hand side (SPEC 4.1), integrated by AdaptiveIntegrator, against closed forms.
+// The PMSM right-hand side ([Pyrkin2023]), integrated by AdaptiveIntegrator, against closed forms.
 #include <gtest/gtest.h>
 
 #include <cmath>

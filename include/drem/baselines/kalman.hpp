@@ -7,7 +7,7 @@
 //   Y_k     = Phi_k theta_k + v_k,      v_k ~ N(0, R I)  (R per row)
 //
 // with F(h) = exp(G h) for a known generator theta' = G theta (estimator/generator.hpp, in closed
-// form; seed 000's parameters that are polynomials or sinusoids in time), F = I for constant
+// form; [Dang2021]'s parameters that are polynomials or sinusoids in time), F = I for constant
 // parameters (G = 0: a random walk, the usual parameter-tracking Kalman filter). F(h) is the exact
 // transition of the generator over the step, so with q = 0 and exact data the filter tracks
 // theta(t) without lag. Predict: theta <- F theta, P <- F P F^T + Q; correct, row by row (exact for

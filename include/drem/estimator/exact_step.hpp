@@ -1,13 +1,13 @@
-// drem/estimator/exact_step.hpp: one exact sampled step of a scalar DREM estimator (SPEC 1.3).
+// drem/estimator/exact_step.hpp: one exact sampled step of a scalar DREM estimator.
 //
 // On a scalar regression Z = Delta theta the gradient th' = k(t) (Z/Delta - th) with the gain
 // k = gamma Delta^2 (or the normalised k = gamma (Delta/s)^2) held over a step of length h is
 //   th <- c th + b Z,   c = exp(-k h),   b = (1 - c) / Delta.
 // b is formed as -expm1(-x) / Delta with x = k h, finite however large Delta is (x = inf gives
 // c = 0, b = 1/Delta), and as phi_1(-x) gamma h Delta / s^2 where x is subnormal or 1/Delta
-// overflows, so it stays finite and accurate as Delta -> 0 (SPEC 1.3). No Euler step: gamma Delta^2
-// h reaches 1e20. A |Delta| so small that b overflows (below about 1 / max, in the subnormal range)
-// takes no step.
+// overflows, so it stays finite and accurate as Delta -> 0. No Euler step: gamma Delta^2 h
+// reaches 1e20 with [Pyrkin2023]'s settings. A |Delta| so small that b overflows (below about
+// 1 / max, in the subnormal range) takes no step.
 //
 // Normalisation: s is the running peak of |Delta| (forgotten at rate `peak_decay`, 1/s), so
 // k = gamma (Delta/s)^2 lies in [0, gamma] whatever the scale of Delta: multiplying every Delta by

@@ -1,10 +1,12 @@
-// drem/estimator/finite_time.hpp: finite-time DREM estimators, for constant theta (seed 002,
-// eqs. 9-10) and for theta from a known generator theta' = G theta (seed 000, Statement 2).
+// drem/estimator/finite_time.hpp: finite-time DREM estimators, for constant theta ([Pyrkin2023]
+// eqs. 9-10) and for theta from a known generator theta' = G theta ([Dang2021] Statement 2).
+// Tags: docs/references.md.
 //
-// Both are one algorithm in the xi-form of SPEC 1.3:
+// Both are one algorithm, in a form that needs no division until the end (the xi-form):
 //   xi' = (G - k I) xi + k Z / Delta,  xi(0) = 0,      w' = -k w,  w(0) = 1,
 //   k = gamma Delta^2 (or the normalised gamma (Delta/s)^2; any k >= 0 keeps what follows).
-// Then xi(t) = (1 - w(t)) theta(t) for all t, with no excitation assumption, and with the prior
+// Then xi(t) = (1 - w(t)) theta(t) for all t, with no excitation assumption (e = xi - (1 - w) theta
+// obeys e' = (G - k I) e, e(0) = 0), and with the prior
 // p(t) = exp(G t) theta0 the estimate is the clipped blend
 //   theta_hat = (xi + (w - wc) p) / (1 - wc),   wc = min(w, rho),
 // which equals theta exactly once w < rho, and for G = 0 is the paper's

@@ -1,8 +1,8 @@
-// drem/estimator/generator.hpp: known linear generators of time-varying parameters (SPEC 2).
+// drem/estimator/generator.hpp: known linear generators of time-varying parameters ([Dang2021]).
 //
 // A parameter a(t) follows theta' = G theta with a = theta_1, and theta = (a, a', ..., ) holds the
 // parameter and its derivatives in every kind, so estimates of derivatives come out alike:
-// - polynomial of degree d (seed 000):       dim d + 1, G the upper shift matrix,
+// - polynomial of degree d ([Dang2021]):     dim d + 1, G the upper shift matrix,
 //     exp(G h)_{ij} = h^(j-i) / (j-i)!;
 // - sinusoid of known omega plus an offset:  a = c0 + c1 sin(omega t) + c2 cos(omega t),
 //     theta = (a, a', a''), a''' = -omega^2 a'   (without offset: (a, a'), a'' = -omega^2 a);

@@ -1,6 +1,6 @@
-// drem/estimator/gradient.hpp: the DREM gradient estimator on Z_i = Delta theta_i (SPEC 1.3).
+// drem/estimator/gradient.hpp: the DREM gradient estimator on Z_i = Delta theta_i.
 //
-//   th_i' = gamma_i Delta (Z_i - Delta th_i)          (seed 001, eq. 15; constant theta)
+//   th_i' = gamma_i Delta (Z_i - Delta th_i)          ([Korotina2020] eq. 15; constant theta)
 //
 // stepped exactly for Delta, Z held over each step (exact_step.hpp) from the newest sample:
 //   th_i <- c_i th_i + b_i Z_i,  c_i = exp(-gamma_i Delta^2 h).

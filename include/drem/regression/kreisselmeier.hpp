@@ -1,17 +1,18 @@
-// drem/regression/kreisselmeier.hpp: Kreisselmeier's regressor extension (SPEC 1.1; seed 001).
+// drem/regression/kreisselmeier.hpp: Kreisselmeier's regressor extension
+// ([Kreisselmeier1977]; [Korotina2020] eq. 13).
 //
 // From a regression Y = Phi theta (r x 1, r x q) it builds the square one
 //   Psi' = -a Psi + Phi^T Phi,   N' = -a N + Phi^T Y,   Psi(0) = 0, N(0) = 0,
-// so that Psi theta = N for all t whenever Y = Phi theta (for seed 001, r = 1: m m^T and m y).
+// so that Psi theta = N for all t whenever Y = Phi theta ([Korotina2020]: r = 1, m m^T and m y).
 //
 // Sampled data: the products Phi^T Phi and Phi^T Y are held first-order (or zero-order) between
 // samples and each entry is filtered by 1/(p+a) exactly (elementwise_lag.hpp). Because the filter
 // and the hold are linear and the same for both, Psi_k theta = N_k holds exactly at every sample
 // whenever Y_k = Phi_k theta holds at the samples: the extension itself adds no error.
 // All q (q + 1) entries are filtered although Psi is symmetric: filtering only the q (q + 3) / 2
-// distinct ones takes fewer instructions but ran slower (generic_drem_p3 60 -> 80 ns), probably
-// because the products were stored entry by entry and loaded back in pairs by the vectorised
-// filter, which defeats store-to-load forwarding (no hardware counters here to confirm it).
+// distinct ones takes fewer instructions but runs slower (docs/performance.md), probably because
+// the products are then stored entry by entry and loaded back in pairs by the vectorised filter,
+// which defeats store-to-load forwarding (no hardware counters here to confirm it).
 #pragma once
 
 #include "drem/common.hpp"

@@ -1,9 +1,10 @@
-// drem/regression/mixing.hpp: determinant, adjugate and the mixing step of DREM (SPEC 1.2).
+// drem/regression/mixing.hpp: determinant, adjugate and the mixing step of DREM
+// ([Aranovskiy2017]).
 //
 // From a square regression M theta = N (q x q), mixing multiplies by adj(M):
 //   Delta = det(M),   Z = adj(M) N,   Z_i = Delta theta_i  (q decoupled scalar regressions).
-// Z_i is Cramer's numerator det(M with column i replaced by N) (seed 000). adj(M) is never
-// formed as Delta * M^-1, which is ill-posed exactly where Delta is near zero:
+// Z_i is Cramer's numerator det(M with column i replaced by N) ([Dang2021] Remark 1). adj(M) is
+// never formed as Delta * M^-1, which is ill-posed exactly where Delta is near zero:
 // - q = 1..4: closed-form cofactors (no division at all); a runtime-sized M of such a q is
 //   copied to the compile-time size first (mix_into), so the closed forms run on fixed storage;
 // - q > 4: from the singular value decomposition M = U S V^T,

@@ -2,7 +2,7 @@
 //
 //   Y(t) = Phi(t) theta,   Y: r x 1 (one entry per equation),  Phi: r x q,  theta: q x 1.
 //
-// Seed 002 writes the transpose (Psi = eta^T Phi, Psi a row); drem always uses the column form
+// [Pyrkin2023] writes the transpose (Psi = eta^T Phi, Psi a row); drem always uses the column form
 // above, so its Phi is the transpose of the paper's. Extension (filter banks, Kreisselmeier) turns
 // a regression into a square one, M theta = N with M = Phi^T Phi (q x q) and N = Phi^T Y; mixing
 // (mixing.hpp) then gives Delta = det M and Z = adj(M) N = Delta theta.
@@ -23,7 +23,8 @@ namespace detail {
 
 /// The largest run-time row count normal_equations_into() dispatches to a fixed-size product.
 /// Without SIMD (a Cortex-M4F) Eigen's run-time-length dot product is a plain loop: the
-/// fixed-size products would gain little there and cost flash (43.8 -> 57.2 kB for pmsm).
+/// fixed-size products would gain little there and cost flash (57.2 kB of .text for pmsm against
+/// 43.8 kB).
 #ifdef EIGEN_VECTORIZE
 inline constexpr int max_unrolled_rows = 8;
 #else
@@ -57,8 +58,7 @@ template <int First, int Last, typename DP, typename DY, typename DM, typename D
 /// exactly symmetric. A stack whose row count is set at run time but bounded at compile time by at
 /// most detail::max_unrolled_rows (a filter bank's stack) takes the fixed-size product of its
 /// actual row count, which Eigen unrolls: with SIMD the run-time-length dot products, peeling and
-/// all, cost about 33 instructions per entry at 3 or 4 rows (this alone took pmsm_update from
-/// 3350 to 2747 instructions).
+/// all, cost about 33 instructions per entry at 3 or 4 rows.
 template <typename DP, typename DY, typename DM, typename DN>
 [[gnu::always_inline]] inline void normal_equations_into(const Eigen::MatrixBase<DP>& phi,
                                                          const Eigen::MatrixBase<DY>& y,

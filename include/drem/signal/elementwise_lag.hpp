@@ -4,7 +4,7 @@
 //   X_{k+1} = X_k + expm1(-a h) X_k + now V_k + next V_{k+1},
 // in increment form into a compensated sum (compensated.hpp), one pass over the entries.
 // Used for the Kreisselmeier extension (a, b = 1; regression/kreisselmeier.hpp) and for the
-// post-filter 50/(p+50) of seed 002 (a = b = 50). a >= 0 (a = 0 is an exact integrator).
+// post-filter 50/(p+50) of [Pyrkin2023] (a = b = 50). a >= 0 (a = 0 is an exact integrator).
 #pragma once
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// drem/signal/hold.hpp: how a sampled input is taken between two samples (SPEC 1.4).
+// drem/signal/hold.hpp: how a sampled input is taken between two samples (docs/core.md).
 #pragma once
 
 namespace dremlib {

@@ -6,7 +6,7 @@
 //
 //   p^j/(p+l)^k = ((p+l) - l)^j / (p+l)^k = sum_{m=0}^{j} C(j,m) (-l)^{j-m} x_{k-m},  x_0 = v.
 //
-// So 1/(p+l) = x_1, l/(p+l) = l x_1, p/(p+l) = v - l x_1 (SPEC 1.4), p^2/(p+l)^2 = v - 2 l x_1 +
+// So 1/(p+l) = x_1, l/(p+l) = l x_1, p/(p+l) = v - l x_1, p^2/(p+l)^2 = v - 2 l x_1 +
 // l^2 x_2. The same chain filters C channels at once (a vector signal such as i_alpha, i_beta, or
 // several signals filtered by the same l), each channel with its own hold: one exponential of the
 // augmented system gives the coefficients of both holds (discretization.hpp), and each channel

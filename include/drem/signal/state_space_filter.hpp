@@ -2,7 +2,7 @@
 //
 // Each step is the exact solution for the declared hold of each input (see discretization.hpp);
 // variable step lengths are allowed and a constant step costs one exponential in all. This is
-// the building block of every filter in drem, including the generator-coupled banks of seed 000
+// the building block of every filter in drem, including the generator-coupled banks of [Dang2021]
 // (A = -l I - G^T).
 //
 // Each step adds the increment D x_k + Gnow v_k + Gnext v_{k+1} (D = e^{A h} - I) to a compensated
@@ -14,7 +14,7 @@
 // are recomputed (a new h), the entries that are exactly zero are dropped from the rows (a
 // compressed row list): a term 0 * s adds exactly nothing to a finite sum, so the increment is
 // the same sum of the same nonzero products (the order of the additions, and so the rounding,
-// may differ from a dense product's). Structured filters gain most: the banks of seed 000 have a
+// may differ from a dense product's). Structured filters gain most: the banks of [Dang2021] have a
 // block-diagonal A and one nonzero per column of B, and about a third of [D | Gnow | Gnext] is
 // nonzero. A non-finite source only reaches the states it is coupled to.
 //

@@ -1,8 +1,8 @@
-// drem/sim/chirp.hpp: the signal of seed 001, y = A sin(w0 t^n + phi), its state and noise.
+// drem/sim/chirp.hpp: the signal of [Korotina2020], y = A sin(w0 t^n + phi), its state and noise.
 //
 // Host-only truth for tests, scenarios and figures: everything is a closed form, evaluated in
 // long double (the phase w0 t^n reaches 1e6 rad on the long records), so there is nothing to
-// integrate. The state is the paper's x = (y, y', w0^2) (seed 001, eq. 5-6): theta = x(t0).
+// integrate. The state is the paper's x = (y, y', w0^2) ([Korotina2020] eqs. 5-6): theta = x(t0).
 // Also the running integrals of regressor.hpp in closed form, for checking the quadrature:
 //   I1 = int_{tau_a}^{tau} y dtau' = (A/w0) (cos(w0 tau_a + phi) - cos(w0 tau + phi)),
 //   I2 = int_{tau_a}^{tau} I1 dtau' = (A/w0) (cos(w0 tau_a + phi) (tau - tau_a)

@@ -10,7 +10,8 @@
 //     d =  cos(theta_e) alpha + sin(theta_e) beta      = C(theta)^T x
 //     q = -sin(theta_e) alpha + cos(theta_e) beta      = (J C(theta))^T x
 //
-// with C, J as in SPEC 4.1, so the motor torque n_p lam_m i^T J C(theta) is n_p lam_m i_q.
+// with C, J as in [Pyrkin2023] eq. 1, so the motor torque n_p lam_m i^T J C(theta) is
+// n_p lam_m i_q.
 // Inverse Park: alpha = cos d - sin q, beta = sin d + cos q. Angles in rad.
 #pragma once
 

@@ -1,7 +1,7 @@
 // Digital field-oriented control (FOC) of a surface PMSM: a PI speed loop and PI dq current loops,
 // executed once per control period h = 1 / f_c.
 //
-// SPEC section 4.4; paper 002, simulation section: "vector control" with speed PI
+// [Pyrkin2023], simulation section: "vector control" with speed PI
 // (kp = 0.0528, ki = 23.6871) producing i_q*, i_d* = 0.5 sin(50 t) (high-frequency injection so
 // that stage 1 of the estimator is excited, paper's discussion of condition (11)), current PIs
 // (kp = 0.1601, ki = 35.5) on both axes, speed reference 15 rad/s, no decoupling.

@@ -1,4 +1,5 @@
-// Nomoto ship steering with time-varying coefficients, the example of seed 000 (SPEC section 2).
+// Nomoto ship steering with time-varying coefficients, the example of [Dang2021]
+// (docs/references.md).
 //
 // The paper (Dang, Pyrkin, Bobtsov, Vedyakov 2021, the Nomoto example after Statement 2) writes
 // the course dynamics as phi' = omega, omega' = -a omega|omega| + b r and simulates the rate
@@ -7,7 +8,7 @@
 //     y' = a(t) f(y) + b(t) u(t),     f(y) = y |y|,
 //
 // with y the yaw rate [rad/s], u the rudder angle [rad], a(t) = -0.5 t, b(t) = -0.2 t, u = 15 and
-// y(0) = 0 (not given in the paper; SPEC section 5). NomotoPlant is that right-hand side with any
+// y(0) = 0 (not given in the paper). NomotoPlant is that right-hand side with any
 // known trajectories a, b, u (polynomials, sinusoids or exponentials in t, with their derivatives
 // for the truth columns) and any f. simulate_nomoto() integrates it with Boost.Odeint's adaptive
 // Dormand-Prince 5(4) (AdaptiveIntegrator, which lands exactly on every sample instant) and samples

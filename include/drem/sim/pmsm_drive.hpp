@@ -1,7 +1,8 @@
 // Closed-loop PMSM drive: the motor (pmsm_plant.hpp), a digital FOC (foc.hpp) and an inverter
 // that holds the voltage between control instants, with measurement noise as the estimator sees it.
 //
-// SPEC section 4.4 (the paper's simulation, paper 002) and 4.5 (reference figures).
+// The paper's simulation ([Pyrkin2023], simulation section) and its independent reference
+// figures ([Ref-Pyrkin2023]; docs/references.md).
 //
 // Timing (zero-order hold, as a PWM inverter):
 //     t_k = k / f_c,  k = 0, 1, 2, ...
@@ -16,7 +17,7 @@
 // One DriveSample per control instant t_k, with the sampling convention of every estimator here:
 //     theta, i_alpha, i_beta  the plant state AT t_k (noise added, angle wrapped if asked)
 //     u_alpha, u_beta         the voltage APPLIED OVER [t_k, t_{k+1}), as the estimator sees it
-// Measurement model (SPEC 4.4; paper: a = 0.05 A, b = 0.1 V, s = 0.99):
+// Measurement model ([Pyrkin2023]: a = 0.05 A, b = 0.1 V, s = 0.99):
 //     i_meas = i(t_k) + n_i,             n_i ~ U(-a, a) per component
 //     u_meas = s u_k + n_u,              n_u ~ U(-b, b) per component
 //     theta_meas = theta(t_k)            (or theta(t_k) mod 2 pi in [0, 2 pi), an encoder)
@@ -87,7 +88,7 @@ struct DriveConfig {
   SpeedFeedback speed_feedback = SpeedFeedback::kTrue;
   IntegratorConfig integrator;  ///< dopri5 tolerances
 
-  /// The paper's simulation (SPEC 4.4): its motor, controller, load and noise, sampled at 100 kHz.
+  /// [Pyrkin2023]'s simulation: its motor, controller, load and noise, sampled at 100 kHz.
   static DriveConfig paper() {
     DriveConfig c;
     c.control_rate = 100e3;

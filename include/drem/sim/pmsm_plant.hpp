@@ -1,11 +1,11 @@
 // Surface permanent-magnet synchronous motor (PMSM) in the stationary alpha-beta frame.
 //
-// SPEC section 4.1; paper 002 (Pyrkin, Vedyakov, Golubev 2023), eqs. (1) and (2):
+// [Pyrkin2023] (Pyrkin, Vedyakov, Golubev 2023; docs/references.md), eqs. (1) and (2):
 //
 //     theta' = w
 //     j w'   = -f w + n_p i^T J lam - tau_L
 //     lam'   = u - R i
-//     L i    = lam - lam_m C(theta)        (the paper prints "L i' = ...": a typo, SPEC section 5)
+//     L i    = lam - lam_m C(theta)        (the paper prints "L i' = ...": a typo)
 //
 // with J = [[0, -1], [1, 0]] and C(theta) = (cos n_p theta, sin n_p theta). Eliminating the flux
 // lam gives the state-space form integrated here, state x = (theta, w, i_alpha, i_beta):
@@ -34,7 +34,7 @@
 
 namespace dremlib::sim {
 
-/// Motor parameters. Defaults: the paper's Schneider Electric BMP0701F (SPEC section 4.4).
+/// Motor parameters. Defaults: the paper's Schneider Electric BMP0701F.
 struct MotorParams {
   double R = 8.875;          ///< stator resistance [Ohm]
   double L = 0.04003;        ///< stator inductance [H] (surface magnets: L_d = L_q = L)
@@ -101,7 +101,7 @@ class PmsmPlant {
 
   const MotorParams& params() const { return p_; }
 
-  /// dx/dt at state x for inputs `in` (SPEC 4.1; paper eqs. 1, 2).
+  /// dx/dt at state x for inputs `in` ([Pyrkin2023] eqs. 1, 2).
   void derivative(const State& x, const Input& in, State& dxdt) const {
     const double w = x[kOmega];
     const double ia = x[kIAlpha];

@@ -1,4 +1,5 @@
-// `drem estimate chirp`: amplitude, frequency and phase of y = A sin(w0 t^n + phi) (seed 001)
+// `drem estimate chirp`: amplitude, frequency and phase of y = A sin(w0 t^n + phi)
+// ([Korotina2020])
 // from a CSV with columns t, y; the library model dremlib::chirp (include/drem/models/chirp/).
 //
 // Output columns: A, omega0, phi, theta1, theta2, theta3, delta, settled, then w and anchor.
@@ -82,7 +83,7 @@ std::unique_ptr<Model> make_chirp(ConfigReader& config) {
 const ModelAdapter& chirp_model() {
   static const ModelAdapter adapter{
       .name = "chirp",
-      .summary = "A, omega0, phi of y = A sin(omega0 t^n + phi), n known (seed 001)",
+      .summary = "A, omega0, phi of y = A sin(omega0 t^n + phi), n known ([Korotina2020])",
       .keys = chirp_keys,
       .make = make_chirp,
   };

@@ -1,4 +1,4 @@
-// The estimator keys of the chirp model (seed 001, y = A sin(w0 t^n + phi)), shared by
+// The estimator keys of the chirp model ([Korotina2020], y = A sin(w0 t^n + phi)), shared by
 // `drem estimate chirp` (models/chirp.cpp) and `drem simulate chirp` (scenarios/chirp.cpp):
 //   [signal]     n (required), t0
 //   [estimator]  a, gamma (one number or three), theta0 (three numbers), omega_min, nodes,

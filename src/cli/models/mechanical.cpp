@@ -1,6 +1,6 @@
 // Model `mechanical`: online identification of inertia j, viscous friction f and a constant load
-// torque tau_L from an angle and a torque (seed 002's stage 2 as a model of its own, docs/pmsm.md
-// and docs/real-data.md):
+// torque tau_L from an angle and a torque ([Pyrkin2023]'s stage 2 as a model of its own,
+// docs/pmsm.md and docs/real-data.md):
 //   drem estimate mechanical --input log.csv --set columns.torque=torque_meas
 // Input columns t, theta (angle [rad], wrapped or not), torque [N m] (their names set by
 // columns.theta and columns.torque); output columns t, j, f, tau_L, w, converged (1 or 0).
@@ -24,7 +24,7 @@ const std::vector<ConfigKey>& mechanical_key_docs() {
   static const std::vector<ConfigKey> k = {
       {"preset", "string", "\"measured\"",
        "measured (measured data at ~1 kHz, quantised encoder: betas 20, 40, 80), default (the "
-       "PMSM model's stage 2: betas 50, 75, 100) or paper (seed 002's stage 2); keys set below "
+       "PMSM model's stage 2: betas 50, 75, 100) or paper ([Pyrkin2023]'s stage 2); keys set below "
        "override it"},
       {"columns.theta", "string", "\"theta\"", "input column holding the angle [rad]"},
       {"columns.torque", "string", "\"torque\"",

@@ -1,5 +1,5 @@
-// The mechanical model's configuration keys (seed 002's stage 2: j, f, tau_L from an angle and a
-// torque), read the same way by `drem estimate mechanical` (keys at the top level) and by the
+// The mechanical model's configuration keys ([Pyrkin2023]'s stage 2: j, f, tau_L from an angle
+// and a torque), read the same way by `drem estimate mechanical` (keys at the top level) and by the
 // PMSM model's stage 2 (keys under "stage2.", models/pmsm.hpp). Every key maps to a field of
 // dremlib::mechanical::Config (include/drem/models/mechanical/config.hpp); the library's
 // validate() then checks the values and its problems are reported by key.

@@ -1,4 +1,4 @@
-// Model `pmsm`: online identification of a surface PMSM (seed 002, docs/pmsm.md):
+// Model `pmsm`: online identification of a surface PMSM ([Pyrkin2023], docs/pmsm.md):
 //   drem estimate pmsm --input log.csv --set motor.pole_pairs=4
 // Input columns t, theta (mechanical angle [rad], wrapped or not), i_alpha, i_beta [A], u_alpha,
 // u_beta [V] (the voltage applied from this row's t to the next); output columns t, R, L,

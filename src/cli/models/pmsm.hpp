@@ -22,7 +22,7 @@ using Cfg = dremlib::pmsm::Config<double>;
 inline const std::vector<ConfigKey>& keys() {
   static const std::vector<ConfigKey> k = {
       {"preset", "string", "\"default\"",
-       "default (works untuned: settles, normalises, accumulates) or paper (seed 002's own "
+       "default (works untuned: settles, normalises, accumulates) or paper ([Pyrkin2023]'s own "
        "settings); keys set below override the preset"},
       {"motor.pole_pairs", "integer", "", "number of pole pairs n_p (required)"},
       {"stage1.alphas", "array of numbers", "[50, 100]", "filter constants alpha [rad/s], >= 2"},

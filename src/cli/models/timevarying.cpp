@@ -1,5 +1,5 @@
 // `drem estimate timevarying`: parameters a_k(t) of y' = sum_k a_k(t) f_k from known generators
-// (seed 000; the library model dremlib::timevarying, include/drem/models/timevarying/).
+// ([Dang2021]; the library model dremlib::timevarying, include/drem/models/timevarying/).
 //
 //   [model]       output = "y" (the column holding y); held = ["u", ...] (columns held between
 //                 samples: a regressor of held columns only is taken with zero-order hold)
@@ -277,7 +277,7 @@ std::unique_ptr<Model> make_timevarying(ConfigReader& config) {
 const ModelAdapter& timevarying_model() {
   static const ModelAdapter adapter{
       .name = "timevarying",
-      .summary = "a_k(t) of y' = sum_k a_k(t) f_k from known generators (seed 000)",
+      .summary = "a_k(t) of y' = sum_k a_k(t) f_k from known generators ([Dang2021])",
       .keys = timevarying_keys,
       .make = make_timevarying,
   };

@@ -1,4 +1,4 @@
-// The estimator keys of the timevarying model (seed 000, parameters from known generators),
+// The estimator keys of the timevarying model ([Dang2021], parameters from known generators),
 // shared by `drem estimate timevarying` (models/timevarying.cpp) and `drem simulate nomoto`
 // (scenarios/nomoto.cpp):
 //   [estimator]  preset ("default" or "paper"), lambdas, gamma, rho, normalized, normalization,

@@ -1,4 +1,4 @@
-// `drem simulate chirp`: seed 001's example. y = A sin(w0 t^n + phi) sampled at signal.rate from
+// `drem simulate chirp`: [Korotina2020]'s example. y = A sin(w0 t^n + phi) at signal.rate from
 // signal.t0 to signal.t_end, white Gaussian noise of standard deviation noise.sd added, estimated
 // by dremlib::chirp (the estimator keys are those of `drem estimate chirp`). Built-in settings:
 // scenarios/chirp.toml (the paper: n = 3, A = 1.5, w0 = 2.1, phi = 0, a = 0.5, gamma = 3.5,
@@ -201,7 +201,7 @@ std::unique_ptr<Simulation> make_chirp_scenario(ConfigReader& config) {
 const ScenarioAdapter& chirp_scenario() {
   static const ScenarioAdapter adapter{
       .name = "chirp",
-      .summary = "seed 001: A, omega0, phi of y = A sin(omega0 t^n + phi), the paper's example",
+      .summary = "[Korotina2020]: A, omega0, phi of y = A sin(omega0 t^n + phi), paper's example",
       .keys = chirp_scenario_keys,
       .make = make_chirp_scenario,
   };

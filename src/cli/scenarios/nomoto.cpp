@@ -1,4 +1,4 @@
-// `drem simulate nomoto`: seed 000's example, Nomoto ship steering with time-varying coefficients,
+// `drem simulate nomoto`: [Dang2021]'s example, Nomoto ship steering, time-varying coefficients,
 // y' = a(t) y|y| + b(t) u, a and b polynomials in t (the paper: a = -0.5 t, b = -0.2 t, u = 15,
 // y(0) = 0). The plant is integrated by Boost.Odeint's adaptive Dormand-Prince
 // (include/drem/sim/nomoto.hpp) and sampled at `rate`; white Gaussian noise of standard
@@ -213,7 +213,7 @@ std::unique_ptr<Simulation> make_nomoto(ConfigReader& config) {
 const ScenarioAdapter& nomoto_scenario() {
   static const ScenarioAdapter adapter{
       .name = "nomoto",
-      .summary = "seed 000: a(t), b(t) of Nomoto ship steering y' = a y|y| + b u (figs. 1-3)",
+      .summary = "[Dang2021]: a(t), b(t) of Nomoto ship steering y' = a y|y| + b u (figs. 1-3)",
       .keys = nomoto_keys,
       .make = make_nomoto,
   };

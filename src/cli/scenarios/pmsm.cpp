@@ -1,4 +1,4 @@
-// Scenario `pmsm`: seed 002's simulation (SPEC 4.4; scenarios/pmsm.toml). The paper's motor under
+// Scenario `pmsm`: [Pyrkin2023]'s simulation (scenarios/pmsm.toml). The paper's motor under
 // field-oriented control (PI speed and current loops, i_d* = a sin(w t) injection, speed
 // reference, load step), measurement noise and voltage scale, sampled by the drive simulator
 // (include/drem/sim/pmsm_drive.hpp), and the PMSM estimator on the samples. Figures: the paper's
@@ -87,7 +87,7 @@ class PmsmScenario final : public Simulation {
 
   std::vector<Figure> figures() const override {
     Figure paper{.file = "pmsm_paper_figure.png",
-                 .title = "Speed and the norms of the estimation errors (seed 002's figure)"};
+                 .title = "Speed and the norms of the estimation errors (the paper's figure)"};
     paper.panels.push_back(
         {.ylabel = "speed [rad/s]",
          .series = {{.column = "omega_ref", .label = "reference", .style = "truth"},
@@ -216,7 +216,7 @@ std::unique_ptr<Simulation> make_pmsm_scenario(ConfigReader& r) {
 const ScenarioAdapter& pmsm_scenario() {
   static const ScenarioAdapter adapter{
       .name = "pmsm",
-      .summary = "seed 002: the paper's PMSM drive under FOC, noise, and the two-stage estimator",
+      .summary = "[Pyrkin2023]'s PMSM drive under FOC, noise, and the two-stage estimator",
       .keys = scenario_keys(),
       .make = make_pmsm_scenario,
   };

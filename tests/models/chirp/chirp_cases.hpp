@@ -1,5 +1,5 @@
 // Records of y = A sin(w0 t^n + phi) for the chirp tests and figures: the paper's example and the
-// cases the issue adds, run through an estimator with the errors measured against the closed form.
+// cases it does not have, run through an estimator, errors measured against the closed form.
 #pragma once
 
 #include <algorithm>
@@ -28,12 +28,12 @@ struct Record {
   long double time(long k) const { return t0 + static_cast<long double>(k) / rate; }
 };
 
-/// The paper's example (seed 001): n = 3, A = 1.5, w0 = 2.1, phi = 0, from t0 = 1, at 10 kHz.
+/// The paper's example ([Korotina2020]): n = 3, A = 1.5, w0 = 2.1, phi = 0, from t0 = 1, at 10 kHz.
 inline Record paper_example() {
   return Record{};
 }
 
-/// The issue's case the paper does not have: non-integer n, phi != 0, 2 kHz to t = 12 s.
+/// A case the paper does not have: non-integer n, phi != 0, 2 kHz to t = 12 s.
 inline Record non_integer_case() {
   Record r;
   r.signal = PowerLawChirp{1.5, 1.2, 2.5, 1.0};
@@ -42,7 +42,7 @@ inline Record non_integer_case() {
   return r;
 }
 
-/// The issue's long record: n = 1.5, A = 1, w0 = 2.1, 1 kHz from t = 1 s to 1e4 s (~1e7 samples).
+/// The long record: n = 1.5, A = 1, w0 = 2.1, 1 kHz from t = 1 s to 1e4 s (~1e7 samples).
 inline Record long_record() {
   Record r;
   r.signal = PowerLawChirp{1.0, 2.1, 1.5, 0.0};

@@ -1,4 +1,5 @@
-// The seed-001 estimator: the paper's example, the issue's cases, float, noise, bad input.
+// The [Korotina2020] estimator: the paper's example, the cases it does not have, float, noise,
+// bad input.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -23,7 +24,7 @@ TEST(ChirpEstimator, paper_example_at_10khz_keeps_A_and_omega0_within_1e_7_over_
               m.omega0, m.phi);
   EXPECT_TRUE(m.all_finite);
   EXPECT_EQ(m.counted, 40001);
-  EXPECT_LT(m.A, 1e-7);  // the issue's target
+  EXPECT_LT(m.A, 1e-7);  // the target (docs/chirp.md)
   EXPECT_LT(m.omega0, 1e-7);
   EXPECT_LT(m.A, 2e-11);       // measured 3.7e-12
   EXPECT_LT(m.omega0, 1e-13);  // measured 1.0e-14
@@ -56,7 +57,7 @@ TEST(ChirpEstimator, paper_example_theta_errors_never_grow_until_below_1e_6) {
 }
 
 TEST(ChirpEstimator, paper_example_delta_grows_as_the_reference_says) {
-  // SPEC 3 (ref, continuous): det(Psi) 1.8e-4 at t = 1.5 s and 1.7e2 at t = 6 s.
+  // [Ref-Korotina2020] (continuous): det(Psi) 1.8e-4 at t = 1.5 s and 1.7e2 at t = 6 s.
   const Record r = chirp_test::paper_example();
   Estimator<double> est(chirp_test::config_for<double>(r));
   double d15 = 0, d6 = 0;
@@ -77,7 +78,7 @@ TEST(ChirpEstimator, non_integer_n_with_phase_at_2khz_within_1e_7_over_4_to_12_s
   const auto m = chirp_test::max_errors(est, r, 4.0, 12.0);
   std::printf("[ measured ] n = 2.5, phi = 1 over [4, 12] s: A %.2e  omega0 %.2e  phi %.2e rad\n",
               m.A, m.omega0, m.phi);
-  EXPECT_LT(m.A, 1e-7);  // the issue's targets
+  EXPECT_LT(m.A, 1e-7);  // the targets (docs/chirp.md)
   EXPECT_LT(m.omega0, 1e-7);
   EXPECT_LT(m.phi, 1e-7);
   EXPECT_LT(m.A, 1e-11);       // measured 1.7e-12
@@ -86,7 +87,7 @@ TEST(ChirpEstimator, non_integer_n_with_phase_at_2khz_within_1e_7_over_4_to_12_s
 }
 
 TEST(ChirpEstimator, trapezoid_quadrature_drifts_as_the_issue_reports) {
-  // The issue: with the trapezoid a reference drifts from 5e-6 at 4 s to 1.3e-4 at 11 s (n = 2.5,
+  // A trapezoid-rule reference implementation drifts from 5e-6 at 4 s to 1.3e-4 at 11 s (n = 2.5,
   // 2 kHz). The same drift here with nodes = 2 and the paper's coordinates: the error is the
   // quadrature's, (omega h)^2, not the estimator's.
   const Record r = chirp_test::non_integer_case();

@@ -1,4 +1,4 @@
-// The fast paths of the seed-001 regressor and estimator (issue #8) against closed forms (the
+// The fast paths of the [Korotina2020] regressor and estimator against closed forms (the
 // paper's reference figures, test_estimator.cpp, and the non-integer n of test_regressor.cpp hold
 // the rest):
 //  - integer n: tau = t^n by multiplication and the gaps t^n - s^n = (t - s) sum t^i s^(n-1-i)

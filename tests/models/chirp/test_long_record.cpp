@@ -1,4 +1,4 @@
-// The long record: n = 1.5, A = 1, w0 = 2.1, t from 1 s to 1e4 s at 1 kHz (~1e7
+// The long record: n = 1.5, A = 1, w0 = 2.1, t from 1 s to 1e4 s at 1 kHz (~1e7
 // samples), in double. A few seconds in Release (about 3 s of it the estimator).
 #include <gtest/gtest.h>
 
@@ -39,7 +39,7 @@ TEST(ChirpLongRecord, ten_million_samples_stay_finite_and_within_1e_4_once_settl
   EXPECT_GT(settled_at, 7.0);
   EXPECT_LT(settled_at, 9.0);  // measured 7.835 s
   for (int d = 0; d < 4; ++d) {
-    EXPECT_LT(decade_A[d], 1e-4) << "decade " << d;  // the target
+    EXPECT_LT(decade_A[d], 1e-4) << "decade " << d;  // the target (docs/chirp.md)
     EXPECT_LT(decade_w[d], 1e-4) << "decade " << d;
   }
   EXPECT_LT(decade_A[3], 3e-6);  // measured 6.1e-7

@@ -1,4 +1,4 @@
-// The regressor of seed 001: running integrals I1, I2 in tau = t^n against closed forms.
+// The regressor of [Korotina2020]: running integrals I1, I2 in tau = t^n against closed forms.
 #include <gtest/gtest.h>
 
 #include <cmath>

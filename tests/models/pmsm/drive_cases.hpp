@@ -1,5 +1,5 @@
-// Drive runs shared by the PMSM tests and figures: the paper's scenario (SPEC 4.4) and motors of
-// other sizes under a varying speed reference, recorded once per process and reused.
+// Drive runs shared by the PMSM tests and figures: the paper's scenario ([Pyrkin2023]) and motors
+// of other sizes under a varying speed reference, recorded once per process and reused.
 #pragma once
 
 #include <algorithm>
@@ -43,7 +43,7 @@ inline Run record(const dremlib::sim::DriveConfig& cfg, double t_end, double tau
   return r;
 }
 
-/// The paper's scenario (SPEC 4.4) to t_end at `rate`, with or without its noise.
+/// The paper's scenario ([Pyrkin2023]) to t_end at `rate`, with or without its noise.
 inline dremlib::sim::DriveConfig paper_drive(bool noise, double rate = 100e3) {
   dremlib::sim::DriveConfig c = dremlib::sim::DriveConfig::paper();
   c.control_rate = rate;
@@ -71,7 +71,7 @@ struct MotorCase {
 };
 
 /// The motors of the tests and docs: the second motor of the simulator tests, and the two ends of
-/// the range the issue names (0.05 Ohm / 20 uH and 10 Ohm / 50 mH).
+/// the range the model is meant for (0.05 Ohm / 20 uH and 10 Ohm / 50 mH).
 inline std::vector<MotorCase> other_motors() {
   using dremlib::sim::MotorParams;
   return {

@@ -1,4 +1,4 @@
-// The mechanical model (seed 002's stage 2 on its own): j theta'' + f theta' + tau_L = T, from
+// The mechanical model ([Pyrkin2023]'s stage 2 on its own): j theta'' + f theta' + tau_L = T, from
 // exact synthetic data in closed form, and its handling of angles, bad samples and configuration.
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // Motors the estimator was not tuned for, driven by the simulator's FOC through a varying speed
-// reference at 20 kHz, estimated with the defaults and only pole_pairs set (issue 5: stage 1
+// reference at 20 kHz, estimated with the defaults and only pole_pairs set (target: stage 1
 // within 1 %, stage 2 within 5 %).
 #include <gtest/gtest.h>
 
@@ -41,7 +41,7 @@ class PmsmMotors : public ::testing::TestWithParam<int> {};
 TEST_P(PmsmMotors, defaults_with_only_pole_pairs_identify_both_stages) {
   const Bound b = kBounds[GetParam()];
   for (const Outcome& o : {run_motor<double>(GetParam()), run_motor<float>(GetParam())}) {
-    // Issue 5: stage 1 within 1 %, stage 2 within 5 %.
+    // The target: stage 1 within 1 %, stage 2 within 5 % (docs/pmsm.md).
     EXPECT_LT(o.max_after1.stage1(), 0.01);
     EXPECT_LT(o.max_after2.stage2(), 0.05);
     EXPECT_LT(o.max_after1.stage1(), b.stage1);

@@ -1,6 +1,6 @@
-// The paper's scenario (SPEC 4.4) at 100 kHz, recorded once: the defaults and the paper's own
-// settings against SPEC 4.5's reference figures and the issue's targets, without and with the
-// paper's noise; holds, the flux mode of stage 2, wrapped angles.
+// The paper's scenario ([Pyrkin2023]) at 100 kHz, recorded once: the defaults and the paper's own
+// settings against the independent reference [Ref-Pyrkin2023] and the targets of docs/pmsm.md,
+// without and with the paper's noise; holds, the flux mode of stage 2, wrapped angles.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -29,7 +29,7 @@ void print(const char* label, const Outcome& o) {
       o.converged1, o.converged2);
 }
 
-// Issue 5: R, L, lambda_m within 1e-5 from 0.5 s, j, f, tau_L within 1 % from 0.6 s, sampled at
+// The target: R, L, lambda_m within 1e-5 from 0.5 s, j, f, tau_L within 1 % from 0.6 s, sampled at
 // 100 kHz (first-order hold on i, C(theta), theta and the torque).
 TEST(PmsmPaper, defaults_without_noise_meet_the_targets_from_0_5_and_0_6_s) {
   const Outcome o = evaluate<double>(pmsm_test::defaults<double>(5), paper_run(false), 0.5, 0.6);
@@ -45,27 +45,27 @@ TEST(PmsmPaper, defaults_without_noise_meet_the_targets_from_0_5_and_0_6_s) {
 TEST(PmsmPaper, float_defaults_without_noise) {
   const Outcome o = evaluate<float>(pmsm_test::defaults<float>(5), paper_run(false), 0.5, 0.6);
   print("defaults, float, noise-free, 100 kHz", o);
-  // Measured: 7.4e-6 (L) and 1.6e-4 (tau_L), within the issue's 1e-5 since the finite-time
-  // estimator adds its xi increment with TwoSum (before: 1.03e-5, its float state stalled within
+  // Measured: 7.4e-6 (L) and 1.6e-4 (tau_L), within the target's 1e-5 because the finite-time
+  // estimator adds its xi increment with TwoSum (a plain float state would stall within
   // eps / (k h) of the target; docs/pmsm.md).
   EXPECT_LT(o.max_after1.stage1(), 9e-6);
   EXPECT_LT(o.max_after2.stage2(), 2.5e-4);
   EXPECT_EQ(o.skipped, 0);
 }
 
-// SPEC 4.5: with the paper's settings, stage 2 within 6e-4 from 0.55 s.
+// [Ref-Pyrkin2023]: with the paper's settings, stage 2 within 6e-4 from 0.55 s.
 TEST(PmsmPaper, paper_settings_without_noise_reproduce_spec_4_5) {
   const Outcome o = evaluate<double>(Config<double>::paper(), paper_run(false), 0.5, 0.55);
   print("paper settings, noise-free, 100 kHz", o);
   EXPECT_LT(o.max_after2.stage2(), 6e-4);
   // Instantaneous normal equations amplify the hold's 1e-7 residual by cond(M), which reaches
-  // 6e9 near t = 0.87 s: stage 1 peaks at 3.3e-5 there (SPEC's reference: 4e-6).
+  // 6e9 near t = 0.87 s: stage 1 peaks at 3.3e-5 there ([Ref-Pyrkin2023]: 4e-6).
   EXPECT_LT(o.max_after1.stage1(), 4e-5);
   EXPECT_NEAR(o.converged1, 0.2, 1e-3);
   EXPECT_NEAR(o.converged2, 0.4, 1e-3);
 }
 
-// SPEC 4.5: under the paper's noise its settings follow the noise (j off by 20 % to 800 %).
+// [Ref-Pyrkin2023]: under the paper's noise its settings follow the noise (j off by 20 % to 800 %).
 TEST(PmsmPaper, paper_settings_with_noise_follow_the_noise) {
   const Outcome o = evaluate<double>(Config<double>::paper(), paper_run(true), 0.5, 0.6);
   print("paper settings, paper noise, 100 kHz", o);
@@ -74,7 +74,7 @@ TEST(PmsmPaper, paper_settings_with_noise_follow_the_noise) {
   EXPECT_GT(o.max_after1.stage1(), 0.5);  // stage 1 swings too: measured 3.3
 }
 
-// Issue 5's goal under the paper's noise (the 0.99 voltage scale alone costs 1 %).
+// The goal under the paper's noise (the 0.99 voltage scale alone costs 1 %).
 TEST(PmsmPaper, defaults_with_noise_meet_the_goal_at_1_s) {
   const Outcome o = evaluate<double>(pmsm_test::defaults<double>(5), paper_run(true), 0.5, 0.6);
   print("defaults, paper noise, 100 kHz", o);
@@ -115,7 +115,7 @@ TEST(PmsmPaper, a_voltage_scale_error_scales_every_estimate_by_it) {
 
 // The current held piecewise constant lags it by half a step: L is biased by about R h / (2 L)
 // (1.1e-3 at 100 kHz; measured 7.7e-4), first order in h; held first-order the error is O(h^2).
-// (SPEC 1.4 quotes 0.7 % at 100 kHz for its reference; this drive gives 0.78 % at 10 kHz.)
+// ([Ref-Pyrkin2023] quotes 0.7 % at 100 kHz; this drive gives 0.78 % at 10 kHz.)
 TEST(PmsmPaper, zero_order_hold_on_the_current_biases_the_inductance_in_proportion_to_h) {
   auto zoh = pmsm_test::defaults<double>(5);
   zoh.stage1.current_hold = Hold::zero_order;
@@ -132,8 +132,8 @@ TEST(PmsmPaper, zero_order_hold_on_the_current_biases_the_inductance_in_proporti
   EXPECT_LT(std::abs(f100), 1.5e-6);
 }
 
-// SPEC 1.4: the stacked stage-1 regression holds to a relative residual of 1e-7 with the current
-// and C(theta) held first-order, 1.6e-4 held piecewise constant.
+// [Ref-Pyrkin2023]: the stacked stage-1 regression holds to a relative residual of 1e-7 with the
+// current and C(theta) held first-order, 1.6e-4 held piecewise constant.
 TEST(PmsmPaper, stage1_regression_residual_with_both_holds) {
   const auto residual = [](Hold hold) {
     auto cfg = pmsm_test::defaults<double>(5);
@@ -154,8 +154,8 @@ TEST(PmsmPaper, stage1_regression_residual_with_both_holds) {
   const double foh = residual(Hold::first_order), zoh = residual(Hold::zero_order);
   std::printf("stage-1 regression residual after 0.4 s: first-order %.2e, zero-order %.2e\n", foh,
               zoh);
-  EXPECT_LT(foh, 2e-7);              // measured 1.76e-7 (SPEC: 1e-7)
-  EXPECT_NEAR(zoh, 2.7e-4, 0.3e-4);  // measured 2.70e-4 (SPEC: 1.6e-4)
+  EXPECT_LT(foh, 2e-7);              // measured 1.76e-7 (ref.: 1e-7)
+  EXPECT_NEAR(zoh, 2.7e-4, 0.3e-4);  // measured 2.70e-4 (ref.: 1.6e-4)
 }
 
 // The paper's torque (eq. 13, lambda-hat in it) and the torque per unit flux give the same

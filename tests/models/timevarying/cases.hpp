@@ -22,7 +22,7 @@ struct Case {
   tv::Config<double> model;  ///< parameters and settings (converted to float when needed)
 };
 
-/// The paper's example (seed 000, figures 1-3): a = -0.5 t, b = -0.2 t, u = 15, f = y|y|.
+/// The paper's example ([Dang2021], figures 1-3): a = -0.5 t, b = -0.2 t, u = 15, f = y|y|.
 inline Case nomoto(double rate = 1000.0, double noise = 0.0, unsigned seed = 1) {
   Case c;
   c.run.rate = rate;

@@ -151,7 +151,7 @@ degree = 1
                       std::abs(t.rows[k][t.col("b")] - data[k].b[0])});
     EXPECT_EQ(t.rows[k][t.col("converged")], 1.0);
   }
-  EXPECT_LT(worst, 1e-5);  // issue 3: 1e-3; the library's 6.4e-6
+  EXPECT_LT(worst, 1e-5);  // target 1e-3; the library's 6.4e-6
 }
 
 TEST_F(CliTimeVarying, held_columns_take_their_regressor_with_zero_order_hold) {
@@ -231,7 +231,7 @@ TEST_F(CliTimeVarying, simulate_nomoto_reproduces_the_papers_example) {
     worst = std::max({worst, std::abs(row[t.col("a")] - row[t.col("a_true")]),
                       std::abs(row[t.col("b")] - row[t.col("b_true")])});
   }
-  EXPECT_LT(worst, 3e-6);  // SPEC 2 ref 2.5e-6; issue 3: at most 1e-5
+  EXPECT_LT(worst, 3e-6);  // [Ref-Dang2021] 2.5e-6; target: at most 1e-5
   const std::string json = read_file(dir / "run" / "summary.json");
   for (const char* p : {"\"a\"", "\"a_d1\"", "\"b\"", "\"b_d1\""}) {
     EXPECT_NE(json.find(p), std::string::npos) << json;

@@ -1,4 +1,4 @@
-// The timevarying estimator on simulated plants: the paper's Nomoto figures (SPEC 2 references),
+// The timevarying estimator on simulated plants: the paper's Nomoto figures ([Ref-Dang2021]),
 // second order in h, the default settings on cases the paper does not have, float, noise, holds.
 // Every truth is the closed-form a(t), b(t) of a plant integrated by Boost.Odeint (cases.hpp).
 #include <gtest/gtest.h>
@@ -23,7 +23,7 @@ Case with_defaults(Case c) {
 }
 
 TEST(TimeVaryingNomoto, paper_settings_reach_the_spec_reference_at_1_khz) {
-  // SPEC 2, ref (1 kHz, first-order hold, exact steps): max error 2.5e-6; issue 3: at most 1e-5.
+  // [Ref-Dang2021] (1 kHz, first-order hold, exact steps): max error 2.5e-6; target: at most 1e-5.
   const auto c = dremlib::test::nomoto(1000.0);
   double w2 = 0, w5 = 0, w10 = 0, d2 = 0, d3 = 0;
   const Errors e =
@@ -39,7 +39,7 @@ TEST(TimeVaryingNomoto, paper_settings_reach_the_spec_reference_at_1_khz) {
   EXPECT_LT(e.b, 1e-6);
   EXPECT_LT(e.a_d1, 4e-7);
   EXPECT_LT(e.b_d1, 1.2e-7);
-  // SPEC 1.5 / 2 (continuous ref): w = 0.9986 at 2 s and 0.956 from 5 s on; |Delta| = 3.1e-3 at
+  // [Ref-Dang2021] (continuous): w = 0.9986 at 2 s and 0.956 from 5 s on; |Delta| = 3.1e-3 at
   // 2 s, 5.5e-3 at 3 s.
   EXPECT_NEAR(w2, 0.9986, 1e-4);
   EXPECT_NEAR(w5, 0.956, 5e-4);
@@ -67,7 +67,7 @@ TEST(TimeVaryingNomoto, default_settings_are_exact_on_the_paper_example) {
 }
 
 TEST(TimeVaryingNomoto, any_initial_output_gives_exact_estimates) {
-  // z(0) = y(0) makes the regression exact whatever y(0) (SPEC 5: the paper leaves it open).
+  // z(0) = y(0) makes the regression exact whatever y(0) (the paper leaves it open).
   auto c = dremlib::test::nomoto(1000.0);
   c.run.y0 = 1.0;
   EXPECT_LT(run_estimator(c, 3.0).worst(), 3e-6);
@@ -75,7 +75,7 @@ TEST(TimeVaryingNomoto, any_initial_output_gives_exact_estimates) {
 }
 
 TEST(TimeVaryingDefaults, converge_on_quadratic_a_and_linear_b_with_a_varying_input) {
-  // Issue 3: every [estimator] key left out, error at most 1e-3 after t = 5.
+  // The target: every [estimator] key left out, error at most 1e-3 after t = 5.
   const Errors e = run_estimator(dremlib::test::quadratic_a_linear_b(), 5.0);
   EXPECT_LT(e.worst(), 1e-5);  // measured 6.3e-6 (a), 3.6e-7 (b)
   EXPECT_LT(e.a_d1, 5e-6);     // measured 3.7e-6
@@ -109,8 +109,8 @@ TYPED_TEST_SUITE(TimeVaryingScalar, Scalars);
 TYPED_TEST(TimeVaryingScalar, nomoto_and_the_default_cases_within_the_measured_tolerance) {
   // Double reaches the sampling error (2.5e-6 paper, 1.5e-6 defaults); float is limited by its
   // rounding in the mixing of a poorly conditioned stack. Measured in float: paper 2.4e-4,
-  // defaults 6.8e-4 on the Nomoto example (5.1e-4 and 3.9e-4 before the gradient's step changed
-  // its rounding: float figures here move with any change of rounding); 1.27e-4, 1.06e-4,
+  // defaults 6.8e-4 on the Nomoto example (float figures here move with any change of
+  // rounding); 1.27e-4, 1.06e-4,
   // 1.04e-4 on the three default cases.
   using S = TypeParam;
   const bool is_float = std::is_same_v<S, float>;
@@ -127,7 +127,7 @@ TYPED_TEST(TimeVaryingScalar, nomoto_and_the_default_cases_within_the_measured_t
 }
 
 TEST(TimeVaryingNoise, documented_settings_beat_the_paper_under_white_noise) {
-  // Noise of std 1e-3 on y (issue 3), five seeds; the error is max |a_hat - a|, |b_hat - b| over
+  // Noise of std 1e-3 on y, five seeds; the error is max |a_hat - a|, |b_hat - b| over
   // t in [3, 10]. docs/timevarying.md: paper 3.5e-3, defaults 1.1e-3, the best setting found
   // (lambdas 5..25, gamma 0.5) 7.8e-4 (means over 20 seeds).
   double paper = 0, defaults = 0, best = 0;
@@ -263,7 +263,7 @@ TEST(TimeVaryingEstimator, estimate_lays_out_each_parameter_with_its_derivatives
 
 TEST(TimeVaryingEstimator, converged_follows_w_and_rho) {
   auto c = dremlib::test::nomoto(1000.0);
-  c.model.estimator.rho = 0.97;  // the paper's raw gain: w falls to 0.956 (SPEC 1.5)
+  c.model.estimator.rho = 0.97;  // the paper's raw gain: w falls to 0.956 ([Ref-Dang2021])
   bool seen_false = false, seen_true = false;
   run_estimator(c, dremlib::test::simulate(c), 0.0, 1e300, [&](const auto&, const auto& out) {
     EXPECT_EQ(out.converged, out.w < 0.97);

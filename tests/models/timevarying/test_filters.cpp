@@ -1,5 +1,5 @@
 // The filters of the timevarying model: the generator-coupled banks against independent lag
-// chains, float against double, and the exactness of the regression they give (SPEC 2) on
+// chains, float against double, and the exactness of the regression they give ([Dang2021] eq. 6) on
 // simulated data.
 #include <gtest/gtest.h>
 
@@ -16,7 +16,7 @@ namespace tv = dremlib::timevarying;
 using dremlib::Hold;
 
 TEST(TimeVaryingFilters, polynomial_bank_states_are_signed_repeated_lags_of_the_regressor) {
-  // For a polynomial generator q_i = (-1)^(i-1) (p+l)^(-i) f (SPEC 2; the paper's eq. (6)), and
+  // For a polynomial generator q_i = (-1)^(i-1) (p+l)^(-i) f (the paper's eq. (6)), and
   // z = l/(p+l) y started at y(0). The reference is the core's LagChain, which knows nothing of
   // generators.
   const double l = 2.5;
@@ -105,7 +105,8 @@ double regression_residual(const dremlib::test::Case& c) {
 }
 
 TEST(TimeVaryingFilters, regression_is_exact_up_to_a_sampling_error_of_order_h_squared) {
-  // z(0) = y(0) makes e = 0 (SPEC 2): the only residual is the first-order hold's, O(h^2).
+  // z(0) = y(0) makes e = 0 (the proof of [Dang2021]'s Statement 1): the only residual is the
+  // first-order hold's, O(h^2).
   const double r1000 = regression_residual(dremlib::test::nomoto(1000.0));
   const double r500 = regression_residual(dremlib::test::nomoto(500.0));
   // Measured: 1.96e-7 at 1 kHz, ratio 4.0.

@@ -1,6 +1,7 @@
-// drem/models/chirp/config.hpp: settings of the seed-001 estimator (y = A sin(w0 t^n + phi)).
+// drem/models/chirp/config.hpp: settings of the [Korotina2020] estimator
+// (y = A sin(w0 t^n + phi)).
 //
-// Defaults are the paper's example (seed 001, its simulation section): n = 3, t0 = 1,
+// Defaults are the paper's example ([Korotina2020], its simulation section): n = 3, t0 = 1,
 // a = 0.5 (eq. 13), gamma_1 = gamma_2 = gamma_3 = 3.5 (eq. 15), initial estimate
 // theta(t0) = (0, 0, 1). The other keys are drem's: the quadrature order, re-anchoring and
 // decorrelation, the clock, the projection of eq. (12) and the threshold of the settled flag.

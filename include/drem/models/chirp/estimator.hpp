@@ -1,5 +1,5 @@
 // drem/models/chirp/estimator.hpp: amplitude, frequency and phase of y = A sin(w0 t^n + phi)
-// (seed 001) by DREM, from samples of y.
+// ([Korotina2020]; tags: docs/references.md) by DREM, from samples of y.
 //
 // Chain, per sample (t_k, y_k), step h = t_k - t_{k-1} (or tau_k - tau_{k-1}, Config::clock):
 //   regressor.hpp   mu = (1, (tau - tau_a)/kappa, -I2) from two running integrals (eq. 8-9)

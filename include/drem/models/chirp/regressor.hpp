@@ -1,9 +1,9 @@
-// drem/models/chirp/regressor.hpp: the regressor of seed 001 from samples of y, by exact
+// drem/models/chirp/regressor.hpp: the regressor of [Korotina2020] from samples of y, by exact
 // integration of a local interpolant in the variable tau = t^n.
 //
-// Signal y = A sin(w0 t^n + phi), n > 1 (seed 001, eq. 1). In tau = t^n it is a plain sinusoid,
-// d^2y/dtau^2 = -w0^2 y, which is the paper's eq. (4)-(5) written in tau. From an anchor t_a
-// (the paper's t0, eq. 6) the fundamental matrix of eq. (8) has closed-form entries (SPEC 3)
+// Signal y = A sin(w0 t^n + phi), n > 1 ([Korotina2020] eq. 1). In tau = t^n it is a plain
+// sinusoid, d^2y/dtau^2 = -w0^2 y, which is the paper's eq. (4)-(5) written in tau. From an anchor
+// t_a (the paper's t0, eq. 6) the fundamental matrix of eq. (8) has closed-form entries
 //   Phi12 = (tau - tau_a) / (n t_a^(n-1)),  Phi22 = (t/t_a)^(n-1),
 //   Phi23 = -n^2 t^(n-1) int_ta^t s^(n-1) y ds = -n t^(n-1) I1,   Phi13 = int Phi23 dt = -I2,
 // with the two running integrals of the data, in tau,

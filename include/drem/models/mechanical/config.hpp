@@ -1,8 +1,9 @@
-// drem/models/mechanical/config.hpp: configuration of the mechanical model (seed 002's stage 2).
+// drem/models/mechanical/config.hpp: configuration of the mechanical model
+// ([Pyrkin2023]'s stage 2).
 //
-// The model (seed 002 eq. 1, second line, with T the torque signal):
+// The model ([Pyrkin2023] eq. 1, second line, with T the torque signal):
 //     j theta'' = -f theta' + T - tau_L
-// is filtered by 1/(p+beta)^2 for each beta (eqs. 12-13, SPEC 4.3) into the regression
+// is filtered by 1/(p+beta)^2 for each beta (eqs. 12-13) into the regression
 //     1/(p+beta)^2[T] = j p^2/(p+beta)^2[theta] + f p/(p+beta)^2[theta] + tau_L 1/(p+beta)^2[1].
 // Units: those of the signals (theta in rad, T in N m give j in kg m^2, f in N m s, tau_L in N m;
 // a torque signal in other units scales all three alike).
@@ -28,16 +29,16 @@ struct Keys {
 
 template <Real S, int MaxBetas = 4>
 struct Config {
-  /// beta_1..beta_k [rad/s]: k >= 3 distinct constants (seed 002: 50, 75, 100).
+  /// beta_1..beta_k [rad/s]: k >= 3 distinct constants (the paper: 50, 75, 100).
   FilterConstants<S, MaxBetas> betas{S(50), S(75), S(100)};
-  /// The angle and torque are smooth: first-order hold (SPEC 4.5: held piecewise constant
-  /// instead, j is off by 6 % at 100 kHz).
+  /// The angle and torque are smooth: first-order hold (held piecewise constant instead, j is
+  /// off by 6 % at 100 kHz in [Ref-Pyrkin2023] and by 7.4 % here, docs/pmsm.md).
   Hold theta_hold = Hold::first_order;
   Hold torque_hold = Hold::first_order;
   /// Start, scaling, extension and the finite-time estimator; prior (j, f, tau_L).
   DremSettings<S> drem;
 
-  /// Seed 002's stage-2 settings: betas 50, 75, 100, mu_2 = 0 before 0.4 s and 5000 after,
+  /// [Pyrkin2023]'s stage-2 settings: betas 50, 75, 100, mu_2 = 0 before 0.4 s and 5000 after,
   /// instantaneous normal equations, gamma_2 = 5, rho = 0.9, unnormalised gain, prior 0.
   static Config paper() {
     Config c;

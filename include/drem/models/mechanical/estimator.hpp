@@ -1,18 +1,18 @@
 // drem/models/mechanical/estimator.hpp: online estimation of inertia j, viscous friction f and a
-// constant load torque tau_L from an angle and a torque signal (seed 002's stage 2, SPEC 4.3).
+// constant load torque tau_L from an angle and a torque signal ([Pyrkin2023]'s stage 2).
 //
-// Model (seed 002 eq. 1, second line):   j theta'' = -f theta' + T - tau_L,   T the torque.
-// For each beta (eq. 12; the paper's eq. 13 prints (p+alpha)^2 in psi_2, a typo, SPEC 5):
+// Model ([Pyrkin2023] eq. 1, second line):   j theta'' = -f theta' + T - tau_L,   T the torque.
+// For each beta (eq. 12; the paper's eq. 13 prints (p+alpha)^2 in psi_2, a typo):
 //     psi(beta) = 1/(p+beta)^2[T]
 //     phi(beta) = [p^2/(p+beta)^2[theta], p/(p+beta)^2[theta], 1/(p+beta)^2[1]]
-//     psi = phi eta,   eta = (j, f, tau_L)      (the order the regression fixes, SPEC 5)
+//     psi = phi eta,   eta = (j, f, tau_L)      (the order the regression fixes)
 // stacked over k >= 3 betas and multiplied by mu(t) (eq. 13), made square (normal equations, eq. 7,
 // or the Kreisselmeier accumulation), mixed (eq. 8) and estimated in finite time (eqs. 9-10, 14):
 // see finite_time_drem.hpp.
 //
 // Filters (signal/lag_chain.hpp, stepped in increment form into compensated states): per beta one
 // chain 1/(p+beta), 1/(p+beta)^2 on the three channels (theta, 1, T), each step the exact
-// solution for each channel's declared hold (first-order by default for theta and T, SPEC 4.5),
+// solution for each channel's declared hold (first-order by default for theta and T),
 // p^j/(p+beta)^2 formed from the chain states without a numeric derivative. Initial state: the
 // machine at rest before the first sample (theta constant, T = 0, the step 1(t) starting at the
 // first sample), which makes the regression exact from the first sample when the rotor starts at

@@ -1,5 +1,5 @@
 // drem/models/mechanical/filter_constants.hpp: a short list of filter constants (alpha_1..alpha_k
-// of seed 002's stage 1, beta_1..beta_k of its stage 2), fixed capacity, no heap.
+// of [Pyrkin2023]'s stage 1, beta_1..beta_k of its stage 2), fixed capacity, no heap.
 //
 //   FilterConstants<double, 4> betas{50, 75, 100};
 //

@@ -1,12 +1,12 @@
-// drem/models/mechanical/finite_time_drem.hpp: the DREM back end shared by both stages of seed 002
-// (and so by the mechanical model): from a stacked regression to finite-time estimates of three
-// constant unknowns.
+// drem/models/mechanical/finite_time_drem.hpp: the DREM back end shared by both stages of the
+// PMSM model ([Pyrkin2023]; and so by the mechanical model): from a stacked regression to
+// finite-time estimates of three constant unknowns.
 //
 // Input at every sample t_k: a stacked regression Y_k = Phi_k eta, Phi_k r x 3 (r rows from the
-// filter bank, already multiplied by the paper's mu(t)), Y_k r x 1 (seed 002 eqs. 6 and 13, in
+// filter bank, already multiplied by the paper's mu(t)), Y_k r x 1 ([Pyrkin2023] eqs. 6 and 13, in
 // drem's column convention: the paper's Phi is our Phi^T).
 //
-// Extension (seed 002 eq. 7, or a least-squares-like accumulation, SPEC 1.1):
+// Extension (eq. 7, or a least-squares-like accumulation, [Korotina2020] eq. 13):
 //   normal_equations:  M = Phi^T Phi,  N = Phi^T Y                       (the paper, eq. 7)
 //   kreisselmeier:     M' = -a M + Phi^T Phi,  N' = -a N + Phi^T Y,  M(0) = N(0) = 0
 //                      (products held first-order between samples, so M eta = N stays exact
@@ -21,7 +21,7 @@
 // in float the weakly excited unknowns are not lost to the spread of the columns' scales
 // (1/(p+beta)^2[1] is 1e-4 where p^2/(p+beta)^2[theta] is 1e-2), and det M ~ M^3 cannot underflow
 // while an accumulated M is still small.
-// Finite-time estimator (eqs. 9-10) in the xi-form of SPEC 1.3 (estimator/finite_time.hpp) with
+// Finite-time estimator (eqs. 9-10) in the xi-form of estimator/finite_time.hpp with
 // gain k = gamma Delta^2, or gamma (Delta / s)^2 with s the running peak of |Delta| (normalised),
 // and the clip rho; exact as soon as w < rho when the regression is exact. With the accumulated
 // extension and a large normalised gain the estimate follows the least-squares solution
@@ -39,9 +39,9 @@
 
 namespace dremlib::mechanical {
 
-/// How the stacked regression is made square (SPEC 1.1).
+/// How the stacked regression is made square.
 enum class Extension {
-  normal_equations,  ///< M = Phi^T Phi at each instant (seed 002 eq. 7)
+  normal_equations,  ///< M = Phi^T Phi at each instant ([Pyrkin2023] eq. 7)
   kreisselmeier,     ///< M' = -a M + Phi^T Phi: averages the normal equations over time
 };
 
@@ -65,8 +65,8 @@ template <Real S>
 struct DremSettings {
   using Vec3 = Vector<S, 3>;
 
-  /// mu(t) = 0 before the start, mu after (seed 002: mu_1 = 2000, mu_2 = 5000). With a normalised
-  /// gain or equilibrated mixing the value of mu does not matter.
+  /// mu(t) = 0 before the start, mu after ([Pyrkin2023]: mu_1 = 2000, mu_2 = 5000). With a
+  /// normalised gain or equilibrated mixing the value of mu does not matter.
   S mu = S(1);
   /// Start [s after the stage's first sample]: data enter the estimator from then on (mu = 0
   /// before). nullopt: automatic, settle_time_constants time constants of the slowest filter.

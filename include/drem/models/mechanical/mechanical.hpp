@@ -1,4 +1,4 @@
-// drem/models/mechanical/mechanical.hpp: the mechanical model (seed 002's stage 2): j, f, tau_L
+// drem/models/mechanical/mechanical.hpp: the mechanical model ([Pyrkin2023]'s stage 2): j, f, tau_L
 // from an angle and a torque.
 #pragma once
 

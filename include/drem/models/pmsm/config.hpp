@@ -1,8 +1,8 @@
-// drem/models/pmsm/config.hpp: configuration of the PMSM estimator (seed 002, SPEC 4).
+// drem/models/pmsm/config.hpp: configuration of the PMSM estimator ([Pyrkin2023]).
 //
 // Only the pole-pair count is required. The defaults are chosen to work on a motor nobody tuned
 // for (from 0.05 Ohm / 20 uH to 10 Ohm / 50 mH): each stage starts once its filters have settled
-// and its gain is normalised by the running peak of |Delta| (SPEC 1.5), so no mu or switch time
+// and its gain is normalised by the running peak of |Delta| (docs/pmsm.md), so no mu or switch time
 // has to fit the motor; the regression is accumulated (Kreisselmeier) so that noise is averaged
 // and mixed equilibrated (mechanical/finite_time_drem.hpp), which keeps float as good as double.
 // Config::paper() is the paper's own settings (mu_1 = 2000 from 0.2 s, mu_2 = 5000 from 0.4 s,
@@ -36,17 +36,17 @@ enum class Stage2Torque {
   estimated_flux,
 };
 
-/// Stage 1 (R, L, lambda_m), SPEC 4.2.
+/// Stage 1 (R, L, lambda_m), [Pyrkin2023] eqs. 4-11.
 template <Real S, int MaxAlphas = 4>
 struct Stage1Config {
-  /// alpha_1..alpha_k [rad/s], k >= 2 distinct (seed 002: 50, 100).
+  /// alpha_1..alpha_k [rad/s], k >= 2 distinct (the paper: 50, 100).
   FilterConstants<S, MaxAlphas> alphas{S(50), S(100)};
-  /// Rate a of the extra filter a/(p+a) on every entry of mu Phi_1 and mu Psi_1 (seed 002: 50);
+  /// Rate a of the extra filter a/(p+a) on every entry of mu Phi_1 and mu Psi_1 (the paper: 50);
   /// 0 switches it off.
   S post_filter = S(50);
   /// The inverter's voltage is piecewise constant; currents and angle are continuous: first-order
   /// hold, error O(h^2). Held piecewise constant the current lags half a step and biases L in
-  /// proportion to h (SPEC 1.4; docs/pmsm.md).
+  /// proportion to h (docs/pmsm.md).
   Hold voltage_hold = Hold::zero_order;
   Hold current_hold = Hold::first_order;
   Hold angle_hold = Hold::first_order;  ///< the hold of C(theta)
@@ -59,11 +59,11 @@ struct Config {
   /// n_p, the number of pole pairs: required (0 means not given).
   int pole_pairs = 0;
   Stage1Config<S, MaxAlphas> stage1;
-  /// Stage 2 (j, f, tau_L), SPEC 4.3: the mechanical model; prior in physical units.
+  /// Stage 2 (j, f, tau_L), [Pyrkin2023] eqs. 12-14: the mechanical model; prior in physical units.
   mechanical::Config<S, MaxBetas> stage2;
   Stage2Torque stage2_torque = Stage2Torque::per_unit_flux;
 
-  /// Seed 002's settings (its motor has 5 pole pairs).
+  /// [Pyrkin2023]'s settings (its motor has 5 pole pairs).
   static Config paper(int pole_pairs = 5) {
     Config c;
     c.pole_pairs = pole_pairs;

@@ -1,5 +1,5 @@
 // drem/models/pmsm/estimator.hpp: online identification of a surface PMSM in two DREM stages
-// (seed 002, SPEC 4): R, L, lambda_m from currents, voltages and angle (stage 1, stage1.hpp),
+// ([Pyrkin2023]): R, L, lambda_m from currents, voltages and angle (stage 1, stage1.hpp),
 // then j, f, tau_L from the angle and the torque (stage 2, the mechanical model).
 //
 //   dremlib::pmsm::Config<double> cfg;   // only cfg.pole_pairs is required

@@ -1,4 +1,4 @@
-// drem/models/pmsm/pmsm.hpp: the PMSM model (seed 002): configuration, stage 1, the estimator.
+// drem/models/pmsm/pmsm.hpp: the PMSM model ([Pyrkin2023]): configuration, stage 1, the estimator.
 #pragma once
 
 #include "drem/models/pmsm/config.hpp"

@@ -1,5 +1,5 @@
-// drem/models/pmsm/stage1.hpp: stage 1 of seed 002, the electrical parameters eta_1 = (R, L,
-// lambda_m) of a surface PMSM (SPEC 4.2).
+// drem/models/pmsm/stage1.hpp: stage 1 of [Pyrkin2023], the electrical parameters
+// eta_1 = (R, L, lambda_m) of a surface PMSM (its eqs. 4-11; tags: docs/references.md).
 //
 // From L i' = -R i - lambda_m n_p w J C(theta) + u (eq. 2) and n_p w J C(theta) = d/dt C(theta),
 // the filter 1/(p+alpha) gives for each alpha (eqs. 4-5, in drem's column convention):
@@ -13,7 +13,7 @@
 //
 // Holds: u zero-order (the inverter; the voltage reported at t_k is the one applied over
 // [t_k, t_{k+1}), so the step from t_{k-1} to t_k integrates u_{k-1}); i and C(theta)
-// first-order by default (SPEC 1.4). Each lag is stepped exactly for its hold
+// first-order by default. Each lag is stepped exactly for its hold
 // (signal/lag_chain.hpp). What is left is the O(h^2) error of the line between samples; a parabola
 // through three samples does not remove it for the current, whose slope jumps at every sample
 // (the inverter's voltage steps there), see docs/pmsm.md.

@@ -1,6 +1,7 @@
-// drem/models/timevarying/config.hpp: configuration of the time-varying-parameter model (seed 000).
+// drem/models/timevarying/config.hpp: configuration of the time-varying-parameter model
+// ([Dang2021]; tags: docs/references.md).
 //
-// The model (SPEC section 2; seed 000, its eqs. (1), (2) and the Corollary of Statement 1):
+// The model ([Dang2021] eqs. (1), (2) and the Corollary of Statement 1):
 //
 //   y' = sum_k a_k(t) f_k(t),   k = 1..K,
 //
@@ -14,11 +15,11 @@
 // constant unknown is appended, the error e(0) of the filters' initial state (the paper's
 // Remark 2): the unknowns are then q + 1.
 //
-// Settings (SPEC 1.1-1.5): the filter constants, how the stack is made square
+// Settings: the filter constants, how the stack is made square
 // (the paper's instantaneous mixing, or the Kreisselmeier extension along the generator), the
 // gain and its normalisation, and the clip threshold rho. The defaults were chosen by measurement
 // (docs/timevarying.md); Settings::paper() is the paper's: lambdas 1..q, instantaneous
-// mixing, gamma = 1000 on the raw Delta, rho = 1 (divide by 1 - w as soon as w < 1: SPEC 1.5,
+// mixing, gamma = 1000 on the raw Delta, rho = 1 (divide by 1 - w as soon as w < 1:
 // w only falls to 0.956 in the Nomoto example).
 //
 // validate() reports every problem under the key the drem command uses for it
@@ -135,7 +136,7 @@ struct Settings {
   std::array<S, max_states> theta0{};
   int theta0_count = 0;
 
-  /// The paper's settings (seed 000, the Nomoto example): lambdas 1..q, instantaneous
+  /// The paper's settings ([Dang2021], the Nomoto example): lambdas 1..q, instantaneous
   /// mixing by Cramer's rule, z(0) = y(0) taken as exact, gamma = 1000 on the raw Delta, rho = 1.
   static Settings paper() {
     Settings s;

@@ -1,5 +1,5 @@
-// drem/models/timevarying/filter_bank.hpp: the filters of seed 000's Statement 1 and the stacked
-// regression they give (SPEC section 2).
+// drem/models/timevarying/filter_bank.hpp: the filters of [Dang2021]'s Statement 1 and the stacked
+// regression they give (its eq. 6).
 //
 // For each filter constant l (one bank per constant) and each parameter k:
 //
