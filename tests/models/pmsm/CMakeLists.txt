@@ -1,7 +1,5 @@
-# The PMSM model (Pyrkin, Vedyakov, Golubev 2023; two stages) and the mechanical model (its
-# stage 2 on its own). The PMSM experiments drive the motor with the simulator (drem::sim).
-drem_add_test(drem_mechanical_tests test_mechanical.cpp)
-
+# The PMSM model (Pyrkin, Vedyakov, Golubev 2023; two stages). The experiments drive the motor
+# with the simulator (drem::sim). Its stage 2 as a model of its own: tests/models/mechanical.
 if(TARGET drem::sim)
   set(drem_pmsm_sources test_config.cpp test_paper.cpp test_motors.cpp test_no_allocation.cpp)
   if(TARGET drem)
@@ -15,5 +13,5 @@ if(TARGET drem::sim)
   target_link_libraries(drem_pmsm_figures PRIVATE drem::sim drem_warnings)
 endif()
 
-# Both models compile and run without exceptions or RTTI.
+# Both models (pmsm and mechanical) compile and run without exceptions or RTTI.
 drem_add_no_exceptions_rtti_check(pmsm no_exceptions_rtti.cpp)

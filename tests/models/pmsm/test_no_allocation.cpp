@@ -1,13 +1,13 @@
-// Both models allocate nothing after construction: operator new is counted over updates that
+// The PMSM model allocates nothing after construction: operator new is counted over updates that
 // include a varying step length, rejected samples, the start of both stages and reset(), for
-// the defaults and the paper's settings, float and double.
+// the defaults and the paper's settings, float and double (the mechanical model on its own:
+// tests/models/mechanical/test_no_allocation.cpp).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 
 #include "count_allocations.hpp"
-#include "drem/models/mechanical/mechanical.hpp"
 #include "drem/models/pmsm/pmsm.hpp"
 
 namespace {
@@ -44,20 +44,6 @@ void pmsm_updates_do_not_allocate(const dremlib::pmsm::Config<S>& cfg) {
   EXPECT_GT(est.estimate().rejected, -1);
 }
 
-template <typename S>
-void mechanical_updates_do_not_allocate(const dremlib::mechanical::Config<S>& cfg) {
-  dremlib::mechanical::Estimator<S> est(cfg);
-  const long count = allocations_during([&] {
-    for (int k = 0; k < 60000; ++k) {
-      const double t = k * 5e-5;
-      est.update({t, S(std::fmod(10 * t + std::sin(3 * t), 6.283)), S(0.1 + std::cos(3 * t))});
-      if (k == 100) est.update({t, std::numeric_limits<S>::infinity(), S(0)});
-    }
-    est.reset();
-  });
-  EXPECT_EQ(count, 0);
-}
-
 TEST(PmsmNoAllocation, updates_allocate_nothing) {
   dremlib::pmsm::Config<double> d;
   d.pole_pairs = 5;
@@ -67,12 +53,6 @@ TEST(PmsmNoAllocation, updates_allocate_nothing) {
   pmsm_updates_do_not_allocate(f);
   pmsm_updates_do_not_allocate(dremlib::pmsm::Config<double>::paper());
   pmsm_updates_do_not_allocate(dremlib::pmsm::Config<float>::paper());
-}
-
-TEST(MechanicalNoAllocation, updates_allocate_nothing) {
-  mechanical_updates_do_not_allocate(dremlib::mechanical::Config<double>{});
-  mechanical_updates_do_not_allocate(dremlib::mechanical::Config<float>{});
-  mechanical_updates_do_not_allocate(dremlib::mechanical::Config<double>::paper());
 }
 
 }  // namespace
