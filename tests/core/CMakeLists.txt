@@ -1,5 +1,6 @@
-# The header-only core: filters, mixing, generators, estimators, Kreisselmeier, properties, and
-# the real-time discipline (no heap allocation in any update(): operator new is counted).
+# The header-only core: filters, mixing, generators, estimators, Kreisselmeier, properties, the
+# scalar estimators at the edges of floating point, and the real-time discipline (no heap
+# allocation in any update(): operator new is counted).
 drem_add_test(drem_core_tests
   test_filters.cpp
   test_mixing.cpp
@@ -9,6 +10,7 @@ drem_add_test(drem_core_tests
   test_properties.cpp
   test_step_clock.cpp
   test_lag_chain_holds.cpp
+  test_floating_point_edges.cpp
   test_no_allocation.cpp)
 
 drem_add_no_exceptions_rtti_check(core no_exceptions_rtti.cpp)

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 #include "drem/estimator/finite_time.hpp"
 #include "drem/estimator/gradient.hpp"
