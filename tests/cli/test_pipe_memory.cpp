@@ -151,7 +151,7 @@ TEST(CliPipeMemory, ten_million_rows_through_the_framework_stay_below_50_mb) {
 TEST(CliPipeMemory, ten_million_pmsm_rows_stay_below_50_mb) {
   const auto listed = dremtest::run_drem({"list"});
   if (listed.out.find("model     pmsm") == std::string::npos) {
-    GTEST_SKIP() << "no pmsm model in this build yet";
+    GTEST_SKIP() << "`drem list` shows no pmsm model: this build of drem has none";
   }
   const auto s = stream({"estimate", "pmsm", "--input", "-", "--set", "motor.pole_pairs=4"});
   check(s);

@@ -53,7 +53,7 @@ Figures paper_figures(double rate) {
   return f;
 }
 
-TEST(SimPaperDrive, reproduces_spec_4_5_current_voltage_and_speed_figures_at_100_khz) {
+TEST(SimPaperDrive, current_voltage_and_speed_at_100_khz_match_the_reference_drive) {
   const Figures f = paper_figures(100e3);
   RecordProperty("max_i_after_0_5", std::to_string(f.max_i_after_05));
   RecordProperty("max_u_after_0_5", std::to_string(f.max_u_after_05));

@@ -86,7 +86,7 @@ TEST(ChirpEstimator, non_integer_n_with_phase_at_2khz_within_1e_7_over_4_to_12_s
   EXPECT_LT(m.phi, 1e-9);      // measured 2.0e-10
 }
 
-TEST(ChirpEstimator, trapezoid_quadrature_drifts_as_the_issue_reports) {
+TEST(ChirpEstimator, trapezoid_quadrature_lets_the_error_in_A_grow_to_1e_4_by_11_s) {
   // A trapezoid-rule reference implementation drifts from 5e-6 at 4 s to 1.3e-4 at 11 s (n = 2.5,
   // 2 kHz). The same drift here with nodes = 2 and the paper's coordinates: the error is the
   // quadrature's, (omega h)^2, not the estimator's.

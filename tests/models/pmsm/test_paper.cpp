@@ -54,7 +54,7 @@ TEST(PmsmPaper, float_defaults_without_noise) {
 }
 
 // [Ref-Pyrkin2023]: with the paper's settings, stage 2 within 6e-4 from 0.55 s.
-TEST(PmsmPaper, paper_settings_without_noise_reproduce_spec_4_5) {
+TEST(PmsmPaper, paper_settings_without_noise_reach_the_reference_within_6e_4_from_0_55_s) {
   const Outcome o = evaluate<double>(Config<double>::paper(), paper_run(false), 0.5, 0.55);
   print("paper settings, noise-free, 100 kHz", o);
   EXPECT_LT(o.max_after2.stage2(), 6e-4);

@@ -94,7 +94,7 @@ class CliTimeVarying : public ::testing::Test {
   TempDir dir;
 };
 
-TEST_F(CliTimeVarying, estimates_are_the_librarys_bit_for_bit_with_the_issues_columns) {
+TEST_F(CliTimeVarying, estimates_are_the_librarys_bit_for_bit_in_the_documented_columns) {
   const auto c = dremlib::test::nomoto(1000.0);
   const auto data = dremlib::test::simulate(c);
   const std::string in = dir.write("nomoto.csv", csv_of(data));

@@ -22,7 +22,7 @@ Case with_defaults(Case c) {
   return c;
 }
 
-TEST(TimeVaryingNomoto, paper_settings_reach_the_spec_reference_at_1_khz) {
+TEST(TimeVaryingNomoto, paper_settings_reach_the_reference_at_1_khz) {
   // [Ref-Dang2021] (1 kHz, first-order hold, exact steps): max error 2.5e-6; target: at most 1e-5.
   const auto c = dremlib::test::nomoto(1000.0);
   double w2 = 0, w5 = 0, w10 = 0, d2 = 0, d3 = 0;
