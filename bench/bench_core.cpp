@@ -29,11 +29,21 @@ void run_model(benchmark::State& state) {
 }
 BENCHMARK(run_model<dremlib::bench::PmsmUpdate<double>>)->Name("pmsm_update/double");
 BENCHMARK(run_model<dremlib::bench::PmsmUpdate<float>>)->Name("pmsm_update/float");
-BENCHMARK(run_model<dremlib::bench::PmsmUpdate<double, false>>)->Name("pmsm_update_defaults/double");
+BENCHMARK(run_model<dremlib::bench::PmsmUpdate<double, false>>)
+    ->Name("pmsm_update_defaults/double");
 BENCHMARK(run_model<dremlib::bench::ChirpUpdate<double>>)->Name("chirp_update/double");
 BENCHMARK(run_model<dremlib::bench::ChirpUpdate<float>>)->Name("chirp_update/float");
+BENCHMARK(run_model<dremlib::bench::ChirpUpdate<double, false>>)
+    ->Name("chirp_update_defaults/double");
+BENCHMARK(run_model<dremlib::bench::ChirpUpdate<float, false>>)
+    ->Name("chirp_update_defaults/float");
 BENCHMARK(run_model<dremlib::bench::TimevaryingUpdate<double>>)->Name("timevarying_update/double");
 BENCHMARK(run_model<dremlib::bench::TimevaryingUpdate<float>>)->Name("timevarying_update/float");
+BENCHMARK(run_model<dremlib::bench::TimevaryingUpdate<double, false>>)
+    ->Name("timevarying_update_defaults/double");
+BENCHMARK(run_model<dremlib::bench::MechanicalUpdate<double>>)->Name("mechanical_update/double");
+BENCHMARK(run_model<dremlib::bench::MechanicalUpdate<double, false>>)
+    ->Name("mechanical_update_defaults/double");
 
 // Cost per sample against the length of the record already run (state.range(0) samples).
 template <typename S>

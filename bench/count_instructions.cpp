@@ -36,8 +36,13 @@ constexpr Entry kWorkloads[] = {
     {"pmsm_update_defaults/double", run_model<PmsmUpdate<double, false>>},
     {"chirp_update/double", run_model<ChirpUpdate<double>>},
     {"chirp_update/float", run_model<ChirpUpdate<float>>},
+    {"chirp_update_defaults/double", run_model<ChirpUpdate<double, false>>},
+    {"chirp_update_defaults/float", run_model<ChirpUpdate<float, false>>},
     {"timevarying_update/double", run_model<TimevaryingUpdate<double>>},
     {"timevarying_update/float", run_model<TimevaryingUpdate<float>>},
+    {"timevarying_update_defaults/double", run_model<TimevaryingUpdate<double, false>>},
+    {"mechanical_update/double", run_model<MechanicalUpdate<double>>},
+    {"mechanical_update_defaults/double", run_model<MechanicalUpdate<double, false>>},
 };
 }  // namespace
 

@@ -1,6 +1,10 @@
 // bench/model_workloads.hpp: one update() of each model, warmed up, on samples recorded from the
 // simulators of the papers' examples (include/drem/sim).
 //
+// Each model is measured twice on the same samples: MODEL_update with the paper's settings
+// (Paper = true) and MODEL_update_defaults with the library's defaults (Paper = false: the
+// model's Config{}, which is preset "default" of `drem estimate MODEL` where it has presets).
+//
 // Each workload records a run once, feeds the estimator the first part (warm-up: past every start
 // time, so that all the work of a steady-state update is done), then replays a window of the
 // rest for as long as the benchmark asks: at each wrap the time stamps go on increasing by the
@@ -10,7 +14,8 @@
 // The timevarying model takes float time stamps in its float build, which could not go on
 // growing for millions of samples without h losing its digits: the float workload restarts
 // (reset()) at each wrap instead, so one update in 5000 is a restart, which recomputes the filter
-// coefficients (about 10 % of its figure).
+// coefficients (about 10 % of its figure). The chirp with the paper's settings restarts at each
+// wrap too (ChirpUpdate).
 #pragma once
 
 #include <cmath>
@@ -62,6 +67,25 @@ class Replay {
   double offset_ = 0.0;
 };
 
+/// The paper's noisy drive at 100 kHz ([Pyrkin2023]'s simulation) for one model: each drive
+/// sample becomes the model's by to_sample(const sim::DriveSample&); those before 0.41 s (past
+/// stage 2's start at 0.4 s) go to warm(sample), those of [0.41, 0.45) are the replayed window.
+template <typename Sample, typename ToSample, typename Warm>
+Replay<Sample> paper_drive_window(ToSample to_sample, Warm warm) {
+  sim::PmsmDrive drive(sim::DriveConfig::paper());
+  std::vector<Sample> window;
+  while (drive.t() < 0.45 - 0.5e-5) {
+    const auto d = drive.step();
+    if (d.t < 0.41 - 0.5e-5) {
+      warm(to_sample(d));
+    } else {
+      window.push_back(to_sample(d));
+    }
+  }
+  const double period = static_cast<double>(window.size()) / 100e3;
+  return Replay<Sample>(std::move(window), period);
+}
+
 /// pmsm_update: both stages with the paper's settings (Config::paper()) on the paper's noisy drive
 /// at 100 kHz ([Pyrkin2023]); warm-up to 0.41 s (stage 2 starts at 0.4 s), replay of [0.41, 0.45).
 /// Paper = false: the defaults (Config{}, what `drem estimate pmsm` runs) on the same samples.
@@ -69,20 +93,12 @@ template <typename S, bool Paper = true>
 class PmsmUpdate {
  public:
   PmsmUpdate() : est_(make_config()) {
-    sim::PmsmDrive drive(sim::DriveConfig::paper());
-    std::vector<pmsm::Sample<S>> window;
-    while (drive.t() < 0.45 - 0.5e-5) {
-      const auto d = drive.step();
-      const pmsm::Sample<S> s{d.t,         S(d.theta),   S(d.i_alpha),
-                              S(d.i_beta), S(d.u_alpha), S(d.u_beta)};
-      if (d.t < 0.41 - 0.5e-5) {
-        est_.update(s);
-      } else {
-        window.push_back(s);
-      }
-    }
-    const double period = static_cast<double>(window.size()) / 100e3;
-    replay_ = Replay<pmsm::Sample<S>>(std::move(window), period);
+    replay_ = paper_drive_window<pmsm::Sample<S>>(
+        [](const sim::DriveSample& d) {
+          return pmsm::Sample<S>{d.t,         S(d.theta),   S(d.i_alpha),
+                                 S(d.i_beta), S(d.u_alpha), S(d.u_beta)};
+        },
+        [this](const pmsm::Sample<S>& s) { est_.update(s); });
   }
   void step() { est_.update(replay_.next()); }
   S value() const { return est_.estimate().R; }
@@ -99,13 +115,42 @@ class PmsmUpdate {
   Replay<pmsm::Sample<S>> replay_;
 };
 
+/// mechanical_update: the mechanical model ([Pyrkin2023]'s stage 2 on its own) with the paper's
+/// stage-2 settings (Config::paper()) on the paper's drive at 100 kHz: its measured angle and its
+/// electromagnetic torque; warm-up to 0.41 s (the paper's stage 2 starts at 0.4 s), replay of
+/// [0.41, 0.45). Paper = false: the defaults (Config{}, `drem estimate mechanical --set
+/// preset=default`) on the same samples.
+template <typename S, bool Paper = true>
+class MechanicalUpdate {
+ public:
+  MechanicalUpdate() : est_(Paper ? mechanical::Config<S>::paper() : mechanical::Config<S>{}) {
+    replay_ = paper_drive_window<mechanical::Sample<S>>(
+        [](const sim::DriveSample& d) {
+          return mechanical::Sample<S>{d.t, S(d.theta), S(d.truth.torque)};
+        },
+        [this](const mechanical::Sample<S>& s) { est_.update(s); });
+  }
+  void step() { est_.update(replay_.next()); }
+  S value() const { return est_.estimate().j; }
+
+ private:
+  mechanical::Estimator<S> est_;
+  Replay<mechanical::Sample<S>> replay_;
+};
+
 /// chirp_update: the paper's example ([Korotina2020]: n = 3, A = 1.5, w0 = 2.1, from t0 = 1 s at
-/// 10 kHz) with the default settings; warm-up to 4 s, replay of [4, 8).
-template <typename S>
+/// 10 kHz) with the paper's settings in the paper's coordinates (the defaults' n, t0, a, gamma and
+/// theta0; no decorrelation, no re-anchoring; the quadrature stays drem's 8 nodes, the paper
+/// being in continuous time); warm-up to 4 s, replay of [4, 8). Without re-anchoring the
+/// regressor grows with t, so this workload restarts at each wrap (reset(): the window's first
+/// sample becomes the anchor) and replays the window as recorded; one update in 40000 is a
+/// restart. Paper = false: the defaults (Config{}, what `drem estimate chirp` runs), whose
+/// re-anchoring keeps the regressor bounded, replayed with time going on.
+template <typename S, bool Paper = true>
 class ChirpUpdate {
  public:
   using Estimator = chirp::Estimator<S, double>;
-  ChirpUpdate() : est_(typename Estimator::Config{}) {
+  ChirpUpdate() : est_(make_config()) {
     const sim::PowerLawChirp sig{};
     std::vector<typename Estimator::Sample> window;
     for (long k = 0; k < 70000; ++k) {
@@ -119,20 +164,37 @@ class ChirpUpdate {
     }
     replay_ = Replay<typename Estimator::Sample>(std::move(window), 4.0);
   }
-  void step() { est_.update(replay_.next()); }
+  void step() {
+    if constexpr (Paper) {
+      if (replay_.at_start()) est_.reset();
+      est_.update(replay_.next_as_recorded());
+    } else {
+      est_.update(replay_.next());
+    }
+  }
   S value() const { return est_.estimate().A; }
 
  private:
+  static typename Estimator::Config make_config() {
+    typename Estimator::Config c;  // the defaults, which `drem estimate chirp` uses
+    if (Paper) {
+      c.decorrelate = false;
+      c.reanchor = S(0);
+    }
+    return c;
+  }
   Estimator est_;
   Replay<typename Estimator::Sample> replay_;
 };
 
 /// timevarying_update: the Nomoto example ([Dang2021], scenarios/nomoto.toml) with the paper's
-/// settings at 1 kHz; warm-up to 5 s, replay of [5, 10).
-template <typename S>
+/// settings at 1 kHz; warm-up to 5 s, replay of [5, 10). Paper = false: the same parameters with
+/// the default settings (Settings{}, what `drem estimate timevarying` runs when [estimator] is
+/// left out) on the same samples.
+template <typename S, bool Paper = true>
 class TimevaryingUpdate {
  public:
-  TimevaryingUpdate() : est_(timevarying::Config<S>::paper()) {
+  TimevaryingUpdate() : est_(make_config()) {
     const sim::NomotoRun run;  // a = -0.5 t, b = -0.2 t, u = 15, f = y|y|, 10 s at 1 kHz
     std::vector<timevarying::Sample<S>> window;
     for (const auto& r : sim::simulate_nomoto(run)) {
@@ -161,6 +223,11 @@ class TimevaryingUpdate {
   S value() const { return est_.estimate().value(0); }
 
  private:
+  static timevarying::Config<S> make_config() {
+    auto c = timevarying::Config<S>::paper();  // a, b linear in t; f = (y|y|, u)
+    if (!Paper) c.estimator = timevarying::Settings<S>{};
+    return c;
+  }
   timevarying::Estimator<S> est_;
   Replay<timevarying::Sample<S>> replay_;
 };
