@@ -33,24 +33,21 @@ message(STATUS "drem Python module: pybind11 ${pybind11_VERSION}, Python ${Pytho
 
 set(drem_py_dir ${PROJECT_BINARY_DIR}/python/drem)
 
-# drem.timevarying runs the drem command's own adapter (src/cli/models/timevarying.cpp: config keys,
-# muparser regressor expressions, output columns) with its ConfigReader: it links the command's
-# library drem_cli (compiled once, position-independent), so it is bound when the command is built.
-set(drem_py_sources src/module.cpp src/chirp.cpp src/pmsm.cpp)
-if(TARGET drem_cli)
-  list(APPEND drem_py_sources src/timevarying.cpp)
-  set(drem_py_defs DREM_PY_TIMEVARYING)
-  set(drem_py_libs drem_cli)
-else()
-  message(STATUS "drem Python module: drem.timevarying skipped (it needs the drem command's "
-    "library: DREM_BUILD_CLI=ON)")
+# Every model binding reads its config through the drem command's own readers and key tables
+# (src/cli: ConfigReader, models/*.hpp; drem.timevarying the command's whole adapter, muparser
+# regressor expressions included): the module links the command's library drem_cli (compiled
+# once, position-independent), so it is built when the command is.
+if(NOT TARGET drem_cli)
+  message(STATUS "drem Python module: skipped (it needs the drem command's library: "
+    "DREM_BUILD_CLI=ON)")
+  return()
 endif()
+set(drem_py_sources src/module.cpp src/config.cpp src/chirp.cpp src/pmsm.cpp src/timevarying.cpp)
 # NO_EXTRAS: no LTO (a handful of translation units; it only adds link time and lto-wrapper noise).
 pybind11_add_module(_drem MODULE NO_EXTRAS ${drem_py_sources})
-target_compile_definitions(_drem PRIVATE ${drem_py_defs})
 target_include_directories(_drem PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src
   ${PROJECT_SOURCE_DIR}/src/cli)
-target_link_libraries(_drem PRIVATE drem::drem drem_warnings ${drem_py_libs})
+target_link_libraries(_drem PRIVATE drem::drem drem_warnings drem_cli)
 set_target_properties(_drem PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${drem_py_dir})
 
 # The pure-Python package, copied beside the extension at build time.

@@ -37,10 +37,14 @@ constexpr int add_sizes(int a, int b) {
   return (a == Eigen::Dynamic || b == Eigen::Dynamic) ? Eigen::Dynamic : a + b;
 }
 
-/// One configuration problem: the key it concerns and what is wrong. Both are static strings.
+/// One configuration problem: the field it concerns and what is wrong, all static strings. The
+/// field is named relative to the Config whose validate() found it: `key` is the field's name in
+/// the part of the Config named by `scope` (a member such as "stage1"), or in the Config itself
+/// when `scope` is null.
 struct Problem {
   const char* key = nullptr;
   const char* message = nullptr;
+  const char* scope = nullptr;
 };
 
 /// The problems a configuration has, as found by its validate(). Fixed capacity, no heap; a
@@ -49,20 +53,24 @@ class Problems {
  public:
   static constexpr std::size_t capacity = 16;
 
-  void add(const char* key, const char* message) {
+  void add(const char* key, const char* message, const char* scope = nullptr) {
     if (count_ < capacity) {
-      items_[count_++] = Problem{key, message};
+      items_[count_++] = Problem{key, message, scope};
     } else {
       overflowed_ = true;
     }
   }
   /// Adds a problem when `bad` holds; returns `bad`.
-  bool check(bool bad, const char* key, const char* message) {
-    if (bad) add(key, message);
+  bool check(bool bad, const char* key, const char* message, const char* scope = nullptr) {
+    if (bad) add(key, message, scope);
     return bad;
   }
-  void append(const Problems& other) {
-    for (std::size_t i = 0; i < other.size(); ++i) add(other[i].key, other[i].message);
+  /// Appends the problems of a part of the Config: those without a scope get `scope` (the
+  /// part's member name).
+  void append(const Problems& other, const char* scope = nullptr) {
+    for (std::size_t i = 0; i < other.size(); ++i) {
+      add(other[i].key, other[i].message, other[i].scope ? other[i].scope : scope);
+    }
     overflowed_ = overflowed_ || other.overflowed_;
   }
   [[nodiscard]] bool ok() const { return count_ == 0 && !overflowed_; }

@@ -1,9 +1,13 @@
-"""Options of a model: keyword arguments and the CLI's TOML keys, one table per model.
+"""Options of a model: keyword arguments and the CLI's TOML keys, from the CLI's key table.
 
-Every CLI config key ``section.name`` (``drem estimate MODEL --help``) is also a keyword argument
-``name`` (the last part of the dotted key; a model whose key names would clash lists its own
-keywords). Dotted keys are accepted too, through ``**{"estimator.gamma": 5.0}`` or a ``config``
-dict. Precedence, lowest first: defaults (the C++ Config's), ``config`` (a TOML file path or a
+The table is the drem command's own (src/cli/key_table.hpp, ``drem estimate MODEL --help``),
+exported by the extension as ``_drem.MODEL.keys``: one row (key, type, default, help, alias) per
+key. Every key is a keyword argument by one rule: the dotted key with its dots made underscores
+(``stage1.gamma`` -> ``stage1_gamma``), or the row's alias where it lists one (``pole_pairs`` for
+``motor.pole_pairs``). The row's type picks the converter. Dotted keys are accepted too, through
+``**{"estimator.gamma": 5.0}`` or a ``config`` dict. A renamed key (``_drem.MODEL.renamed``: old,
+new) is accepted under its old name, keyword or dotted, with a DeprecationWarning naming the new
+one. Precedence, lowest first: defaults (the C++ Config's), ``config`` (a TOML file path or a
 dict, nested as in the file or flat with dotted keys), keyword arguments.
 """
 
@@ -12,8 +16,9 @@ from __future__ import annotations
 import math
 import os
 import tomllib
+import warnings
 from dataclasses import dataclass
-from typing import Any, Callable, Mapping
+from typing import Any, Callable, Iterable, Mapping
 
 
 @dataclass(frozen=True)
@@ -81,6 +86,31 @@ def optional(convert: Callable[[str, Any], Any]) -> Callable[[str, Any], Any]:
     return lambda name, v: None if v is None else convert(name, v)
 
 
+def number_list(name: str, v: Any) -> list:
+    try:
+        items = list(v)
+    except TypeError:
+        raise ValueError(f"{name}: needs an array of numbers, got {v!r}") from None
+    return [finite_number(name, x) for x in items]
+
+
+def number_or_auto(name: str, v: Any):
+    if isinstance(v, str):
+        if v != "auto":
+            raise ValueError(f'{name}: expected a number [s] or "auto", got "{v}"')
+        return v
+    return finite_number(name, v)
+
+
+def keyword(key: str, alias: str = "") -> str:
+    """The keyword argument of a dotted config key: its alias, else the dots made underscores."""
+    return alias or key.replace(".", "_")
+
+
+#: The converter of each type the key tables name (a value None is "not given", for any key).
+CONVERTERS: dict[str, Callable[[str, Any], Any]] = {}
+
+
 def _is_numpy_number(v: Any) -> bool:
     return type(v).__module__ == "numpy" and hasattr(v, "dtype") and v.dtype.kind in "iuf"
 
@@ -114,17 +144,42 @@ def read_config(config: Any) -> dict[str, Any]:
 class Options:
     """The option table of one model."""
 
-    def __init__(self, model: str, options: list[Option], required: tuple[str, ...] = ()):
+    def __init__(self, model: str, options: list[Option], required: tuple[str, ...] = (),
+                 renamed: Iterable[tuple[str, str]] = ()):
         self.model = model
         self.options = options
         self.required = required
         self.by_keyword = {o.keyword: o for o in options}
         self.by_dotted = {o.dotted: o for o in options}
+        #: Old dotted key -> new, and old keyword -> new keyword (by the rule).
+        self.renamed_dotted = {old: new for old, new in renamed}
+        self.renamed_keyword = {keyword(old): self.by_dotted[new].keyword
+                                for old, new in self.renamed_dotted.items()}
+
+    @classmethod
+    def from_table(cls, model: str, rows: Iterable[tuple], renamed: Iterable[tuple[str, str]] = (),
+                   required: tuple[str, ...] = ()) -> "Options":
+        """The options of a key table's rows (key, type, default, help, alias): the keyword by
+        :func:`keyword`, the converter by the type (KeyError for a type nobody converts)."""
+        opts = []
+        for key, type_, default, help_, alias in rows:
+            doc = f"{help_} (default: {default})" if default else f"{help_} (required)"
+            opts.append(Option(keyword(key, alias), key, optional(CONVERTERS[type_]), doc))
+        return cls(model, opts, required, renamed)
+
+    def _renamed(self, name: str, table: dict[str, str]) -> str:
+        new = table.get(name)
+        if new is None:
+            return name
+        warnings.warn(f"{self.model} option '{name}' is deprecated: it is now '{new}'",
+                      DeprecationWarning, stacklevel=4)
+        return new
 
     def resolve(self, config: Any, kwargs: Mapping[str, Any]) -> dict[str, Any]:
         """Keyword -> converted value, for every option given. ValueError names a bad key."""
         out: dict[str, Any] = {}
         for dotted, v in read_config(config).items():
+            dotted = self._renamed(dotted, self.renamed_dotted)
             o = self.by_dotted.get(dotted)
             if o is None:
                 raise ValueError(
@@ -134,6 +189,7 @@ class Options:
                 )
             out[o.keyword] = o.convert(o.dotted, v)
         for k, v in kwargs.items():
+            k = self._renamed(self._renamed(k, self.renamed_keyword), self.renamed_dotted)
             o = self.by_keyword.get(k) or self.by_dotted.get(k)
             if o is None:
                 raise ValueError(
@@ -149,6 +205,10 @@ class Options:
                 )
         return out
 
+    def dotted(self, options: Mapping[str, Any]) -> dict[str, Any]:
+        """Keyword -> value (as resolve() gives) as the CLI's dotted keys, None left out."""
+        return {self.by_keyword[k].dotted: v for k, v in options.items() if v is not None}
+
     def doc(self) -> str:
         return "\n".join(f"    {o.keyword:<12} {o.dotted:<24} {o.doc}" for o in self.options)
 
@@ -158,3 +218,15 @@ def finite_number(name: str, v: Any) -> float:
     if not math.isfinite(x):
         raise ValueError(f"{name}: must be finite, got {v!r}")
     return x
+
+
+CONVERTERS.update({
+    "number": finite_number,
+    "integer": integer,
+    "boolean": boolean,
+    "string": string,
+    "array of numbers": number_list,
+    "array of 3 numbers": numbers(3, False),
+    "number or array of 3 numbers": numbers(3, True),
+    'number or "auto"': number_or_auto,
+})

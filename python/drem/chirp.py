@@ -10,19 +10,10 @@ The C++ model ``dremlib::chirp`` (include/drem/models/chirp/, docs/chirp.md), re
     est = drem.chirp.Estimator(n=2.5)                        # streaming
     e = est.update(t_k, y_k)                                 # e.A, e.omega0, e.phi, ...
 
-Options (keyword, the CLI's config key, meaning; defaults are the paper's, docs/chirp.md):
-
-    n            signal.n        exponent of the phase omega0 t^n, > 1 (required)
-    t0           signal.t0       start of the data (> 0); default: the first sample's t
-    a            estimator.a     forgetting rate of the Kreisselmeier extension (0.5)
-    gamma        estimator.gamma one gain or three (3.5)
-    theta0       estimator.theta0  initial (y, y', omega0^2) at the first sample ([0, 0, 1])
-    omega_min    estimator.omega_min  projection max(omega_min^2, th3) in A; 0: none (0)
-    nodes        estimator.nodes     samples in the quadrature's interpolant, 2..8 (8)
-    reanchor     estimator.reanchor  re-anchoring period once settled [s]; 0: never (5)
-    decorrelate  estimator.decorrelate  keep Psi's columns decorrelated (True)
-    clock        estimator.clock     "t" or "tau" = t^n ("t")
-    settle_w     estimator.settle_w  settled once w <= settle_w (1e-8)
+Options: the keys of ``drem estimate chirp --help``, from the command's own key table (exported by
+the extension as ``_drem.chirp.keys``), each keyword the last part of its key (``n`` for
+``signal.n``, required; ``t0``, default the first sample's t; ``gamma``, one gain or three; ...);
+the table, with the defaults (the paper's, docs/chirp.md), ends this docstring.
 
 ``config=`` takes the TOML file ``drem estimate chirp --config`` reads (or a dict); keyword
 arguments override it. Output columns: t, A, omega0, phi, theta1, theta2, theta3, delta,
@@ -37,7 +28,7 @@ from typing import Any
 import numpy as np
 
 from . import _drem
-from ._options import Option, Options, boolean, finite_number, integer, numbers, optional, string
+from ._options import Options, integer
 from ._result import Result
 from ._arrays import as_time, as_signal
 
@@ -45,23 +36,8 @@ __all__ = ["estimate", "Estimator", "Estimate", "columns", "options"]
 
 columns: tuple[str, ...] = tuple(_drem.chirp.columns)
 
-options = Options(
-    "chirp",
-    [
-        Option("n", "signal.n", finite_number, "exponent of the phase omega0 t^n, > 1"),
-        Option("t0", "signal.t0", optional(finite_number), "start of the data (> 0)"),
-        Option("a", "estimator.a", finite_number, "forgetting rate (eq. 13)"),
-        Option("gamma", "estimator.gamma", numbers(3, True), "gradient gains (eq. 15)"),
-        Option("theta0", "estimator.theta0", numbers(3, False), "initial (y, y', omega0^2)"),
-        Option("omega_min", "estimator.omega_min", finite_number, "projection in A; 0: none"),
-        Option("nodes", "estimator.nodes", integer, "quadrature interpolant, 2..8"),
-        Option("reanchor", "estimator.reanchor", finite_number, "re-anchoring period [s]"),
-        Option("decorrelate", "estimator.decorrelate", boolean, "decorrelate Psi's columns"),
-        Option("clock", "estimator.clock", string, "\"t\" or \"tau\""),
-        Option("settle_w", "estimator.settle_w", finite_number, "settled threshold on w"),
-    ],
-    required=("n",),
-)
+options = Options.from_table("chirp", _drem.chirp.keys, _drem.chirp.renamed, required=("n",))
+__doc__ = f"{__doc__}\nOptions (keyword, config key, meaning):\n\n{options.doc()}\n"
 
 #: One sample's estimate (Estimator.update): the output columns as fields.
 Estimate = namedtuple("Estimate", columns)
@@ -84,7 +60,7 @@ class Estimator:
 
     def __init__(self, config: Any = None, *, n: Any = None, **kwargs: Any):
         self.options = _resolve(config, n, kwargs)
-        self._impl = _drem.chirp.Estimator(self.options)
+        self._impl = _drem.chirp.Estimator(options.dotted(self.options))
 
     def update(self, t: float, y: float) -> Estimate:
         return Estimate(*self._impl.update(float(t), float(y)))

@@ -11,10 +11,11 @@ The C++ model ``dremlib::pmsm`` (include/drem/models/pmsm/, docs/pmsm.md), reach
     e = est.update(t_k, theta_k, i_alpha, i_beta, u_alpha, u_beta)
 
 theta is the mechanical angle [rad] (wrapped or not); u is the voltage applied from this sample
-to the next. Options: the CLI's keys (``drem estimate pmsm --help``) with the dots made
-underscores, except ``pole_pairs`` for ``motor.pole_pairs``: ``preset`` ("default" or "paper"),
-``pole_pairs`` (required), ``stage1_alphas``, ``stage1_gamma``, ``stage2_betas``,
-``stage2_start`` (a number [s] or "auto"), ... Dotted keys are accepted too
+to the next. Options: the CLI's keys (``drem estimate pmsm --help``; the table ``_drem.pmsm.keys``
+the extension exports from the command's library) with the dots made underscores, except
+``pole_pairs`` for ``motor.pole_pairs``: ``preset`` ("default" or "paper"), ``pole_pairs``
+(required), ``stage1_alphas``, ``stage1_gamma``, ``stage2_betas``, ``stage2_start`` (a number [s]
+or "auto"), ... (the table, with the defaults, ends this docstring). Dotted keys are accepted too
 (``**{"stage1.gamma": 100}``), and ``config=`` takes the CLI's TOML file. Output columns: t, R, L,
 lambda_m, j, f, tau_L, stage1_w, stage2_w, stage1_converged, stage2_converged (bool).
 """
@@ -26,58 +27,16 @@ from typing import Any
 
 from . import _drem
 from ._arrays import as_signal, as_signals, as_time
-from ._options import (Option, Options, boolean, finite_number, integer, numbers, string)
+from ._options import Options, integer
 from ._result import Result
 
 __all__ = ["estimate", "Estimator", "Estimate", "columns", "options"]
 
 columns: tuple[str, ...] = tuple(_drem.pmsm.columns)
 
-
-def _number_list(name: str, v: Any) -> list:
-    try:
-        items = list(v)
-    except TypeError:
-        raise ValueError(f"{name}: needs an array of numbers, got {v!r}") from None
-    return [finite_number(name, x) for x in items]
-
-
-def _start(name: str, v: Any):
-    if isinstance(v, str):
-        if v != "auto":
-            raise ValueError(f'{name}: expected a number [s] or "auto", got "{v}"')
-        return v
-    return finite_number(name, v)
-
-
-_DREM_KEYS = [
-    ("extension", string), ("forgetting", finite_number), ("equilibrated", boolean),
-    ("mu", finite_number), ("start", _start), ("settle_time_constants", finite_number),
-    ("gamma", finite_number), ("rho", finite_number), ("normalized", boolean),
-    ("peak_decay", finite_number), ("prior", numbers(3, False)),
-]
-
-
-def _table() -> list[Option]:
-    opts = [
-        Option("preset", "preset", string, '"default" or "paper"'),
-        Option("pole_pairs", "motor.pole_pairs", integer, "number of pole pairs (required)"),
-        Option("stage1_alphas", "stage1.alphas", _number_list),
-        Option("stage1_post_filter", "stage1.post_filter", finite_number),
-        Option("stage1_voltage_hold", "stage1.voltage_hold", string),
-        Option("stage1_current_hold", "stage1.current_hold", string),
-        Option("stage1_angle_hold", "stage1.angle_hold", string),
-        Option("stage2_betas", "stage2.betas", _number_list),
-        Option("stage2_theta_hold", "stage2.theta_hold", string),
-        Option("stage2_torque_hold", "stage2.torque_hold", string),
-        Option("stage2_torque", "stage2.torque", string),
-    ]
-    for stage in ("stage1", "stage2"):
-        opts += [Option(f"{stage}_{k}", f"{stage}.{k}", c) for k, c in _DREM_KEYS]
-    return opts
-
-
-options = Options("pmsm", _table(), required=("pole_pairs",))
+options = Options.from_table("pmsm", _drem.pmsm.keys, _drem.pmsm.renamed,
+                             required=("pole_pairs",))
+__doc__ = f"{__doc__}\nOptions (keyword, config key, meaning):\n\n{options.doc()}\n"
 
 #: One sample's estimate (Estimator.update): the output columns as fields.
 Estimate = namedtuple("Estimate", columns)
@@ -99,8 +58,7 @@ class Estimator:
 
     def __init__(self, config: Any = None, *, pole_pairs: Any = None, **kwargs: Any):
         self.options = _resolve(config, pole_pairs, kwargs)
-        dotted = {options.by_keyword[k].dotted: v for k, v in self.options.items()}
-        self._impl = _drem.pmsm.Estimator(dotted)
+        self._impl = _drem.pmsm.Estimator(options.dotted(self.options))
 
     def update(self, t: float, theta: float, i_alpha: float, i_beta: float, u_alpha: float,
                u_beta: float) -> Estimate:

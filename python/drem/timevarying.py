@@ -42,16 +42,16 @@ import numpy as np
 
 from . import _drem
 from ._arrays import as_signal, as_time
-from ._options import integer
+from ._options import integer, keyword
 from ._result import Result
 
 __all__ = ["estimate", "Estimator", "KEYWORDS"]
 
-#: Keyword arguments and the config keys they set.
+#: Keyword arguments and the config keys they set: the command's [estimator] key table
+#: (``_drem.timevarying.keys``, each keyword its key's last part), then the [model] keys and the
+#: [[parameter]] list.
 KEYWORDS: dict[str, str] = {
-    **{k: f"estimator.{k}" for k in ("preset", "lambdas", "gamma", "rho", "normalized",
-                                     "normalization", "peak_decay", "extension", "forgetting",
-                                     "initial_error", "theta0")},
+    **{keyword(key, alias): key for key, _type, _default, _help, alias in _drem.timevarying.keys},
     "output": "model.output",
     "held": "model.held",
     "parameters": "parameter",

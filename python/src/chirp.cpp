@@ -1,10 +1,10 @@
 // drem.chirp's C++ side: dremlib::chirp::Estimator<double> (include/drem/models/chirp/), reached
-// the way `drem estimate chirp` reaches it (src/cli/models/chirp.cpp): the same Config, the same
-// output columns, the same rule that without t0 the first sample's t is t0.
+// the way `drem estimate chirp` reaches it (src/cli/models/chirp.cpp): the same reader and
+// Config, the same output columns, the same rule that without t0 the first sample's t is t0.
 //
-//   _drem.chirp.Estimator(cfg: dict)   cfg keys: the Config field names (n, t0 or None, a,
-//                                      gamma [3], theta0 [3], omega_min, nodes, reanchor,
-//                                      decorrelate, clock "t"/"tau", settle_w)
+//   _drem.chirp.keys, .renamed         the command's key table (bindings.hpp: export_keys)
+//   _drem.chirp.Estimator(cfg: dict)   cfg keys: the CLI's dotted keys (signal.n, signal.t0,
+//                                      estimator.*), values already typed by drem.chirp
 //     .update(t, y) -> tuple           one sample; the columns below
 //     .run(t, y, every) -> dict        whole arrays in C++, GIL released; rows 0, every, ...
 //     .reset()
@@ -23,6 +23,7 @@
 
 #include "bindings.hpp"
 #include "drem/models/chirp/estimator.hpp"
+#include "models/chirp.hpp"
 #include "models/columns.hpp"
 
 namespace drempy {
@@ -39,58 +40,17 @@ const char* name(std::size_t j) {
   return j == 0 ? "t" : columns::chirp[j - 1];
 }
 
-Eigen::Vector3d vec3(const py::handle& h, const char* key) {
-  const auto v = h.cast<std::vector<double>>();
-  if (v.size() != 3) {
-    throw py::value_error(std::string(key) + ": needs three numbers, got " +
-                          std::to_string(v.size()));
-  }
-  return {v[0], v[1], v[2]};
-}
-
 class Stream {
  public:
   explicit Stream(const py::dict& d) {
-    for (const auto& item : d) {
-      const auto key = item.first.cast<std::string>();
-      const py::handle v = item.second;
-      if (key == "n") {
-        cfg_.n = v.cast<double>();
-      } else if (key == "t0") {
-        if (!v.is_none()) {
-          cfg_.t0 = v.cast<double>();
-          t0_given_ = true;
-        }
-      } else if (key == "a") {
-        cfg_.a = v.cast<double>();
-      } else if (key == "gamma") {
-        cfg_.gamma = vec3(v, "gamma");
-      } else if (key == "theta0") {
-        cfg_.theta0 = vec3(v, "theta0");
-      } else if (key == "omega_min") {
-        cfg_.omega_min = v.cast<double>();
-      } else if (key == "nodes") {
-        cfg_.nodes = v.cast<int>();
-      } else if (key == "reanchor") {
-        cfg_.reanchor = v.cast<double>();
-      } else if (key == "decorrelate") {
-        cfg_.decorrelate = v.cast<bool>();
-      } else if (key == "clock") {
-        const auto c = v.cast<std::string>();
-        if (c == "t") {
-          cfg_.clock = chirp::Clock::t;
-        } else if (c == "tau") {
-          cfg_.clock = chirp::Clock::tau;
-        } else {
-          throw py::value_error("clock: must be \"t\" or \"tau\", got \"" + c + "\"");
-        }
-      } else if (key == "settle_w") {
-        cfg_.settle_w = v.cast<double>();
-      } else {
-        throw py::value_error("unknown chirp option '" + key + "'");
-      }
+    try {
+      dremcli::ConfigReader reader(to_table(d));
+      t0_given_ = dremcli::chirp_cli::read(reader, cfg_);  // validated with t0 = 1 if not given
+      reader.finish();
+      warn(reader);
+    } catch (const dremcli::UsageError& e) {
+      raise_config_error(e, "chirp");
     }
-    raise_problems(cfg_.validate(), "chirp");  // with t0 = 1 when it comes from the data
     reset();
   }
 
@@ -208,6 +168,7 @@ class Stream {
 }  // namespace
 
 void bind_chirp(py::module_& m) {
+  export_keys(m, dremcli::chirp_cli::table());
   py::list cols;
   for (std::size_t j = 0; j < ncols; ++j) cols.append(name(j));
   m.attr("columns") = py::tuple(cols);

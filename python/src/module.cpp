@@ -7,9 +7,7 @@ PYBIND11_MODULE(_drem, m) {
   drempy::bind_chirp(chirp);
   auto pmsm = m.def_submodule("pmsm", "dremlib::pmsm: surface PMSM, R, L, lambda_m, j, f, tau_L");
   drempy::bind_pmsm(pmsm);
-#ifdef DREM_PY_TIMEVARYING
   auto tv = m.def_submodule(
       "timevarying", "dremlib::timevarying through the drem command's adapter: a_k(t) of y'");
   drempy::bind_timevarying(tv);
-#endif
 }

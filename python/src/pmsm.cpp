@@ -1,7 +1,8 @@
 // drem.pmsm's C++ side: dremlib::pmsm::Estimator<double> (include/drem/models/pmsm/), configured
-// as `drem estimate pmsm` configures it (src/cli/models/pmsm.hpp): the preset first, then each
-// key given overrides it; the same output columns.
+// by the reader of `drem estimate pmsm` (src/cli/models/pmsm.hpp, in the command's library): the
+// preset first, then each key given overrides it; the same output columns.
 //
+//   _drem.pmsm.keys, .renamed          the command's key table (bindings.hpp: export_keys)
 //   _drem.pmsm.Estimator(cfg: dict)    cfg keys: the CLI's dotted keys (preset, motor.pole_pairs,
 //                                      stage1.*, stage2.*), values already typed by drem.pmsm
 //     .update(t, theta, i_alpha, i_beta, u_alpha, u_beta) -> tuple
@@ -20,6 +21,7 @@
 #include "bindings.hpp"
 #include "drem/models/pmsm/estimator.hpp"
 #include "models/columns.hpp"
+#include "models/pmsm.hpp"
 
 namespace drempy {
 
@@ -36,150 +38,16 @@ const char* name(std::size_t j) {
   return j == 0 ? "t" : columns::pmsm[j - 1];
 }
 
-dremlib::Hold hold(const py::handle& v, const std::string& key) {
-  const auto s = v.cast<std::string>();
-  if (s == "zero_order") return dremlib::Hold::zero_order;
-  if (s == "first_order") return dremlib::Hold::first_order;
-  throw py::value_error(key + ": expected \"zero_order\" or \"first_order\", got \"" + s + "\"");
-}
-
-template <int Max>
-void constants(const py::handle& v, mech::FilterConstants<double, Max>& out) {
-  out.clear();
-  for (double x : v.cast<std::vector<double>>()) out.push_back(x);  // too many: validate()
-}
-
-Eigen::Vector3d prior(const py::handle& v, const std::string& key) {
-  const auto p = v.cast<std::vector<double>>();
-  if (p.size() != 3) {
-    throw py::value_error(key + ": expected 3 numbers, got " + std::to_string(p.size()));
-  }
-  return {p[0], p[1], p[2]};
-}
-
-// One [stageN] key of DremSettings; false if `name` is not one.
-bool drem_key(const std::string& name, const std::string& key, const py::handle& v,
-              mech::DremSettings<double>& d) {
-  if (name == "extension") {
-    const auto e = v.cast<std::string>();
-    if (e == "kreisselmeier") {
-      d.extension = mech::Extension::kreisselmeier;
-    } else if (e == "normal_equations") {
-      d.extension = mech::Extension::normal_equations;
-    } else {
-      throw py::value_error(key + ": expected \"kreisselmeier\" or \"normal_equations\", got \"" +
-                            e + "\"");
-    }
-  } else if (name == "forgetting") {
-    d.forgetting = v.cast<double>();
-  } else if (name == "equilibrated") {
-    d.equilibrated = v.cast<bool>();
-  } else if (name == "mu") {
-    d.mu = v.cast<double>();
-  } else if (name == "start") {
-    if (py::isinstance<py::str>(v)) {
-      if (v.cast<std::string>() != "auto") {
-        throw py::value_error(key + ": expected a number [s] or \"auto\", got \"" +
-                              v.cast<std::string>() + "\"");
-      }
-      d.start.reset();
-    } else {
-      d.start = v.cast<double>();
-    }
-  } else if (name == "settle_time_constants") {
-    d.settle_time_constants = v.cast<double>();
-  } else if (name == "gamma") {
-    d.gamma = v.cast<double>();
-  } else if (name == "rho") {
-    d.rho = v.cast<double>();
-  } else if (name == "normalized") {
-    d.scaling.normalized = v.cast<bool>();
-  } else if (name == "peak_decay") {
-    d.scaling.peak_decay = v.cast<double>();
-  } else if (name == "prior") {
-    d.theta0 = prior(v, key);
-  } else {
-    return false;
-  }
-  return true;
-}
-
 Cfg make_config(const py::dict& d) {
-  std::string preset = "default";
-  if (d.contains("preset")) preset = d["preset"].cast<std::string>();
-  if (preset != "default" && preset != "paper") {
-    throw py::value_error("preset: expected \"default\" or \"paper\", got \"" + preset + "\"");
+  try {
+    dremcli::ConfigReader reader(to_table(d));
+    Cfg c = dremcli::pmsm_keys::read(reader, "");
+    reader.finish();
+    warn(reader);
+    return c;
+  } catch (const dremcli::UsageError& e) {
+    raise_config_error(e, "pmsm");
   }
-  if (!d.contains("motor.pole_pairs")) throw py::value_error("motor.pole_pairs: required");
-  const auto pp = d["motor.pole_pairs"].cast<long long>();
-  if (pp < 1 || pp > 1000) {
-    throw py::value_error(
-        "motor.pole_pairs: the number of pole pairs must be a positive integer, got " +
-        std::to_string(pp));
-  }
-  Cfg c = preset == "paper" ? Cfg::paper(int(pp)) : Cfg{};
-  c.pole_pairs = int(pp);
-  for (const auto& item : d) {
-    const auto key = item.first.cast<std::string>();
-    const py::handle v = item.second;
-    if (key == "preset" || key == "motor.pole_pairs") continue;
-    const auto dot = key.find('.');
-    const std::string stage = key.substr(0, dot);
-    const std::string name = dot == std::string::npos ? "" : key.substr(dot + 1);
-    bool known = false;
-    if (stage == "stage1") {
-      known = true;
-      if (name == "alphas") {
-        constants(v, c.stage1.alphas);
-      } else if (name == "post_filter") {
-        c.stage1.post_filter = v.cast<double>();
-      } else if (name == "voltage_hold") {
-        c.stage1.voltage_hold = hold(v, key);
-      } else if (name == "current_hold") {
-        c.stage1.current_hold = hold(v, key);
-      } else if (name == "angle_hold") {
-        c.stage1.angle_hold = hold(v, key);
-      } else {
-        known = drem_key(name, key, v, c.stage1.drem);
-      }
-    } else if (stage == "stage2") {
-      known = true;
-      if (name == "betas") {
-        constants(v, c.stage2.betas);
-      } else if (name == "theta_hold") {
-        c.stage2.theta_hold = hold(v, key);
-      } else if (name == "torque_hold") {
-        c.stage2.torque_hold = hold(v, key);
-      } else if (name == "torque") {
-        const auto t = v.cast<std::string>();
-        if (t == "per_unit_flux") {
-          c.stage2_torque = pmsm::Stage2Torque::per_unit_flux;
-        } else if (t == "estimated_flux") {
-          c.stage2_torque = pmsm::Stage2Torque::estimated_flux;
-        } else {
-          throw py::value_error(key + ": expected \"per_unit_flux\" or \"estimated_flux\", got \"" +
-                                t + "\"");
-        }
-      } else {
-        known = drem_key(name, key, v, c.stage2.drem);
-      }
-    }
-    if (!known) throw py::value_error("unknown pmsm option '" + key + "'");
-  }
-  const dremlib::Problems problems = c.validate();
-  if (!problems.ok()) {
-    std::string msg = "invalid pmsm configuration: ";
-    bool first = true;
-    for (const auto& p : problems) {
-      std::string key = p.key;
-      if (key == "stage1.theta0") key = "stage1.prior";
-      if (key == "stage2.theta0") key = "stage2.prior";
-      msg += (first ? "" : "; ") + key + ": " + p.message;
-      first = false;
-    }
-    throw py::value_error(msg);
-  }
-  return c;
 }
 
 class Stream {
@@ -269,6 +137,7 @@ class Stream {
 }  // namespace
 
 void bind_pmsm(py::module_& m) {
+  export_keys(m, dremcli::pmsm_keys::table());
   py::list cols;
   for (std::size_t j = 0; j < ncols; ++j) cols.append(name(j));
   m.attr("columns") = py::tuple(cols);

@@ -16,6 +16,8 @@
 //
 // A config error raises ValueError with the CLI's message ("config key 'parameter.0.regressor':
 // ..."); an unknown key the CLI's "unknown key 'estimator.gama' (did you mean ...)".
+//
+//   _drem.timevarying.keys, .renamed      the command's [estimator] key table (bindings.hpp)
 #include <pybind11/stl.h>
 
 #include <cmath>
@@ -28,6 +30,7 @@
 #include "config.hpp"
 #include "errors.hpp"
 #include "model.hpp"
+#include "models/timevarying.hpp"
 #include "text.hpp"
 
 namespace dremcli {
@@ -39,53 +42,6 @@ namespace drempy {
 namespace {
 
 namespace cli = dremcli;
-
-// A Python value of a config dict as a TOML node (bool before int: bool is an int in Python).
-toml::table to_table(const py::dict& d, const std::string& prefix);
-
-void append_node(toml::array& arr, const py::handle& v, const std::string& key);
-
-template <class Put>
-void put_value(const py::handle& v, const std::string& key, Put&& put) {
-  if (py::isinstance<py::bool_>(v)) {
-    put(v.cast<bool>());
-  } else if (py::isinstance<py::int_>(v)) {
-    put(v.cast<std::int64_t>());
-  } else if (py::isinstance<py::float_>(v)) {
-    put(v.cast<double>());
-  } else if (py::isinstance<py::str>(v)) {
-    put(v.cast<std::string>());
-  } else if (py::isinstance<py::dict>(v)) {
-    put(to_table(v.cast<py::dict>(), key + "."));
-  } else if (py::isinstance<py::list>(v) || py::isinstance<py::tuple>(v)) {
-    toml::array arr;
-    std::size_t i = 0;
-    for (const auto& item : v) append_node(arr, item, key + "." + std::to_string(i++));
-    put(std::move(arr));
-  } else {
-    throw py::value_error("config key '" + key + "': a value of type " +
-                          py::str(py::type::of(v).attr("__name__")).cast<std::string>() +
-                          " is not a TOML value (number, boolean, string, list or dict)");
-  }
-}
-
-void append_node(toml::array& arr, const py::handle& v, const std::string& key) {
-  put_value(v, key, [&arr](auto&& x) { arr.push_back(std::forward<decltype(x)>(x)); });
-}
-
-toml::table to_table(const py::dict& d, const std::string& prefix) {
-  toml::table t;
-  for (const auto& item : d) {
-    if (!py::isinstance<py::str>(item.first)) {
-      throw py::value_error("config: keys must be strings, got " +
-                            py::repr(item.first).cast<std::string>());
-    }
-    const auto name = item.first.cast<std::string>();
-    put_value(item.second, prefix + name,
-              [&t, &name](auto&& x) { t.insert_or_assign(name, std::forward<decltype(x)>(x)); });
-  }
-  return t;
-}
 
 class Stream {
  public:
@@ -100,7 +56,7 @@ class Stream {
         throw py::type_error("config must be a TOML file path or a dict");
       }
       root_ = root;  // a copy, for reset() (a copy drops the nodes' FILE:LINE, the original not)
-      build(std::move(root));
+      build(std::move(root), true);
     } catch (const cli::UsageError& e) {  // ConfigError too: the CLI's message, naming the key
       throw py::value_error(e.what());
     }
@@ -118,7 +74,7 @@ class Stream {
   }
 
   void reset() {
-    build(toml::table(root_));
+    build(toml::table(root_), false);
     started_ = false;
   }
 
@@ -194,12 +150,14 @@ class Stream {
   }
 
  private:
-  void build(toml::table root) {
+  // The model from a config; the deprecation warnings of its keys as Python warnings if asked.
+  void build(toml::table root, bool warn_deprecated) {
     cli::ConfigReader reader(std::move(root));
     const auto& adapter = cli::timevarying_model();
     reader.add_hints(adapter.keys);
     model_ = adapter.make(reader);
     reader.finish();
+    if (warn_deprecated) warn(reader);
   }
 
   // signals (name -> value) in the order of inputs_; ValueError for a missing or unknown name.
@@ -275,6 +233,7 @@ class Stream {
 }  // namespace
 
 void bind_timevarying(py::module_& m) {
+  export_keys(m, cli::timevarying_cli::estimator_table());
   py::class_<Stream>(
       m, "Estimator",
       "dremlib::timevarying through the drem command's adapter (see drem.timevarying)")

@@ -292,12 +292,7 @@ std::shared_ptr<ComparisonRecord> record_input(const std::string& model, ConfigR
   bool t0_given = false;
   if (model == "chirp") {
     dremlib::chirp::Config<double> cfg;
-    cfg.n = config.require<double>("signal.n");
-    const auto t0 = config.find<double>("signal.t0");
-    t0_given = t0.has_value();
-    if (t0) cfg.t0 = *t0;
-    chirp_cli::read_estimator(config, cfg);
-    chirp_cli::check(config, cfg);
+    t0_given = chirp_cli::read(config, cfg);
     chirp_cfg = cfg;
     inputs = {"y"};
     params = {"A", "omega0", "phi"};
@@ -310,6 +305,7 @@ std::shared_ptr<ComparisonRecord> record_input(const std::string& model, ConfigR
                      "'");
   }
   config.finish();
+  config.print_warnings();
   // 2. The samples and the truth columns true_NAME.
   CsvReader reader(input);
   reader.read_header();

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
 #include <system_error>
@@ -210,6 +211,33 @@ void apply_set(toml::table& root, std::string_view assignment) {
 ConfigReader::ConfigReader(toml::table root) : root_(std::move(root)) {}
 
 const toml::node* ConfigReader::lookup(std::string_view key) const {
+  if (!old_names_.empty()) {
+    if (const auto it = old_names_.find(key); it != old_names_.end()) {
+      return lookup_exact(it->second);
+    }
+  }
+  return lookup_exact(key);
+}
+
+void ConfigReader::accept_old_name(std::string_view old_key, std::string_view new_key) {
+  const toml::node* old_node = lookup_exact(old_key);
+  if (old_node == nullptr) return;
+  if (lookup_exact(new_key) != nullptr) {
+    const std::string message =
+        "is the deprecated name of '" + std::string(new_key) + "', which is given too";
+    throw ConfigError(std::string(old_key), describe(old_key, message),
+                      {{std::string(old_key), message}});
+  }
+  old_names_.insert_or_assign(std::string(new_key), std::string(old_key));
+  warnings_.push_back("config key '" + std::string(old_key) + "' is deprecated: it is now '" +
+                      std::string(new_key) + "'" + where(old_node));
+}
+
+void ConfigReader::print_warnings() const {
+  for (const auto& w : warnings_) std::fprintf(stderr, "drem: warning: %s\n", w.c_str());
+}
+
+const toml::node* ConfigReader::lookup_exact(std::string_view key) const {
   const toml::node* node = &root_;
   for (auto part : split_key(key)) {
     if (const auto* t = node->as_table()) {
@@ -227,6 +255,7 @@ const toml::node* ConfigReader::lookup(std::string_view key) const {
 
 const toml::node* ConfigReader::mark(std::string_view key) {
   read_.emplace(key);
+  if (const auto it = old_names_.find(key); it != old_names_.end()) read_.emplace(it->second);
   return lookup(key);
 }
 
@@ -253,6 +282,10 @@ std::size_t ConfigReader::array_size(std::string_view key) {
 void ConfigReader::mark_read(std::string_view key) {
   read_.emplace(key);
   subtree_.emplace(key);
+  if (const auto it = old_names_.find(key); it != old_names_.end()) {
+    read_.emplace(it->second);
+    subtree_.emplace(it->second);
+  }
 }
 
 std::string ConfigReader::describe(std::string_view key, std::string_view message) const {
@@ -260,10 +293,12 @@ std::string ConfigReader::describe(std::string_view key, std::string_view messag
 }
 
 void ConfigReader::fail(std::string_view key, std::string_view message) const {
-  throw ConfigError(std::string(key), describe(key, message));
+  throw ConfigError(std::string(key), describe(key, message),
+                    {{std::string(key), std::string(message)}});
 }
 void ConfigReader::missing(std::string_view key) const {
-  throw ConfigError(std::string(key), "missing required config key '" + std::string(key) + "'");
+  throw ConfigError(std::string(key), "missing required config key '" + std::string(key) + "'",
+                    {{std::string(key), "required"}});
 }
 
 void ConfigReader::wrong_type(std::string_view key, const toml::node& node,
@@ -282,8 +317,10 @@ void ConfigReader::wrong_type(std::string_view key, const toml::node& node,
       }
     }
   }
-  throw ConfigError(std::string(key), "config key '" + std::string(key) + "': expected " +
-                                          std::string(expected) + ", got " + got + where(&node));
+  const std::string message = "expected " + std::string(expected) + ", got " + got;
+  throw ConfigError(std::string(key),
+                    "config key '" + std::string(key) + "': " + message + where(&node),
+                    {{std::string(key), message}});
 }
 
 void ConfigReader::add_hints(std::span<const ConfigKey> keys) {
@@ -440,11 +477,13 @@ void ConfigReader::finish() const {
   const auto unread = unread_keys();
   if (unread.empty()) return;
   std::string msg;
+  std::vector<ConfigError::Problem> items;
   for (const auto& k : unread) {
     if (!msg.empty()) msg += "\ndrem: ";
     msg += "unknown key '" + k + "'" + hint_for(k) + where(lookup(k));
+    items.push_back({k, "unknown key" + hint_for(k)});
   }
-  throw ConfigError(unread.front(), msg);
+  throw ConfigError(unread.front(), msg, std::move(items));
 }
 
 }  // namespace dremcli

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <set>
 #include <span>
@@ -87,22 +88,39 @@ class ConfigReader {
   [[noreturn]] void fail(std::string_view key, std::string_view message) const;
 
   // Reports the problems a library Config's validate() found (a range of items with .key and
-  // .message, such as dremlib::Problems; keys are the same dotted paths): one ConfigError naming
-  // every key, one line each. Returns when there are none.
+  // .message, such as dremlib::Problems, whose scope is joined as "scope.key"; keys are the
+  // config's dotted paths): one ConfigError naming every key, one line each. Returns when there
+  // are none.
   template <class Problems>
   void check(const Problems& problems) const {
     std::string text, first;
+    std::vector<ConfigError::Problem> items;
     for (const auto& p : problems) {
+      std::string key(p.key);
+      if constexpr (requires { p.scope; }) {  // a library Problem: scope.key
+        if (p.scope) key = std::string(p.scope) + "." + key;
+      }
       if (!text.empty()) text += "\ndrem: ";
-      text += describe(p.key, p.message);
-      if (first.empty()) first = p.key;
+      text += describe(key, p.message);
+      if (first.empty()) first = key;
+      items.push_back({key, std::string(p.message)});
     }
     if constexpr (requires { problems.overflowed(); }) {
       if (problems.overflowed()) text += "\ndrem: (and more problems)";
     }
-    if (!text.empty()) throw ConfigError(first, text);
+    if (!text.empty()) throw ConfigError(first, text, std::move(items));
   }
   [[noreturn]] void missing(std::string_view key) const;
+
+  // Accepts old_key as the deprecated name of new_key: when the config has old_key and not
+  // new_key, every getter of new_key reads old_key's value (errors name new_key, at old_key's
+  // FILE:LINE) and warnings() gets "config key 'OLD' is deprecated: it is now 'NEW'". Both given
+  // is a ConfigError naming old_key.
+  void accept_old_name(std::string_view old_key, std::string_view new_key);
+  // The deprecation warnings so far, one line each.
+  const std::vector<std::string>& warnings() const { return warnings_; }
+  // Prints them to stderr, "drem: warning: " before each.
+  void print_warnings() const;
 
   // Keys offered as "did you mean" hints for an unknown key (besides the keys already asked for).
   void add_hints(std::span<const ConfigKey> keys);
@@ -117,6 +135,7 @@ class ConfigReader {
 
  private:
   const toml::node* lookup(std::string_view key) const;
+  const toml::node* lookup_exact(std::string_view key) const;
   // "config key 'KEY': MESSAGE (FILE:LINE)".
   std::string describe(std::string_view key, std::string_view message) const;
   const toml::node* mark(std::string_view key);
@@ -130,6 +149,8 @@ class ConfigReader {
   std::set<std::string, std::less<>> read_;     // keys marked read
   std::set<std::string, std::less<>> subtree_;  // keys whose whole subtree is read
   std::set<std::string, std::less<>> hints_;
+  std::map<std::string, std::string, std::less<>> old_names_;  // new key -> its old name, given
+  std::vector<std::string> warnings_;
 };
 
 template <>

@@ -9,6 +9,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace dremcli {
 
@@ -23,15 +24,23 @@ class UsageError : public std::runtime_error {
 };
 
 // A config error: what() reads "config key 'signal.n': expected a number, got string" or
-// "unknown key 'stage1.gama'"; key() is the dotted key it is about.
+// "unknown key 'stage1.gama'"; key() is the dotted key it is about. problems() are the same one
+// per key, each its key and its bare message ("expected a number, got string"), for a caller that
+// words them its own way (the Python module); empty when the error is not about given keys.
 class ConfigError : public UsageError {
  public:
-  ConfigError(std::string key, const std::string& message)
-      : UsageError(message), key_(std::move(key)) {}
+  struct Problem {
+    std::string key;
+    std::string message;
+  };
+  ConfigError(std::string key, const std::string& message, std::vector<Problem> problems = {})
+      : UsageError(message), key_(std::move(key)), problems_(std::move(problems)) {}
   const std::string& key() const { return key_; }
+  const std::vector<Problem>& problems() const { return problems_; }
 
  private:
   std::string key_;
+  std::vector<Problem> problems_;
 };
 
 // A bad input row or file: what() reads "data.csv:1234: column 'i_alpha': 'abc' is not a number".

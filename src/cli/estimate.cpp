@@ -177,6 +177,7 @@ int run_estimate(const ModelAdapter& adapter, const EstimateOptions& options) {
   const MatOptions mat = mat_options(config, options);
   std::unique_ptr<Model> model = adapter.make(config);
   config.finish();
+  config.print_warnings();
   if (options.every == 0) throw UsageError("--every must be at least 1");
 
   std::vector<std::string> in_columns{"t"};

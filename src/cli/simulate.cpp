@@ -301,6 +301,7 @@ LoadedScenario load_scenario(const std::string& arg, const std::vector<std::stri
   config.add_hints(adapter->keys);
   std::unique_ptr<Simulation> sim = adapter->make(config);
   config.finish();
+  config.print_warnings();
   return {name, std::move(sim)};
 }
 

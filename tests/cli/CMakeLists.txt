@@ -7,6 +7,7 @@ endif()
 drem_add_test(cli_tests
   test_csv.cpp
   test_config_reader.cpp
+  test_key_table.cpp
   test_settle_tracker.cpp
   test_estimate_command.cpp
   test_simulate_command.cpp

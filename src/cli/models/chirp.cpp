@@ -11,6 +11,9 @@
 
 #include <cmath>
 #include <optional>
+#include <span>
+#include <string>
+#include <vector>
 
 #include "drem/models/chirp/estimator.hpp"
 #include "model.hpp"
@@ -19,14 +22,101 @@
 
 namespace dremcli {
 
+namespace chirp_cli {
+
+namespace {
+
+constexpr std::size_t signal_keys = 2;  // signal.n, signal.t0: the first rows of the table
+
+std::vector<Key<Cfg>> rows() {
+  namespace io = key_io;
+  using dremlib::chirp::Clock;
+  using Vec3 = Eigen::Vector3d;
+  KeyIo<Cfg> gamma{[](ConfigReader& config, const std::string& key, Cfg& cfg) {
+                     const std::string_view type = config.type_of(key);
+                     if (type == "array") {
+                       const auto g = config.require<std::vector<double>>(key);
+                       if (g.size() != 3) {
+                         config.fail(key, "needs one number or three, got " +
+                                              std::to_string(g.size()) + " numbers");
+                       }
+                       cfg.gamma = Vec3(g[0], g[1], g[2]);
+                     } else if (!type.empty()) {
+                       cfg.gamma.setConstant(config.require<double>(key));
+                     }
+                   },
+                   [](const Cfg& cfg) {
+                     const Vec3& g = cfg.gamma;
+                     return g(0) == g(1) && g(1) == g(2) ? io::show_number(g(0))
+                                                         : io::show_numbers(g.data(), 3);
+                   },
+                   ""};
+  return {
+      {"signal.n", "number", "exponent of the phase w0 t^n, > 1", "n", "n",
+       io::read_by_model<Cfg>("")},
+      {"signal.t0", "number", "start of the data (> 0); earlier rows are rejected", "t0", "t0",
+       io::read_by_model<Cfg>("first t")},
+      {"estimator.a", "number", "forgetting rate of the Kreisselmeier extension (eq. 13)", "a", "a",
+       io::value<Cfg, double>([](Cfg& c) -> double& { return c.a; })},
+      {"estimator.gamma", "number or array of 3 numbers", "gradient gains (eq. 15)", "gamma",
+       "gamma", gamma},
+      {"estimator.theta0", "array of 3 numbers",
+       "initial estimate of (y, y', omega0^2) at the first sample", "theta0", "theta0",
+       io::vector3<Cfg>([](Cfg& c) -> Vec3& { return c.theta0; },
+                        "needs three numbers (y, y', omega0^2), got ")},
+      {"estimator.omega_min", "number", "projection max(omega_min^2, th3) in A; 0: none",
+       "omega_min", "omega_min",
+       io::value<Cfg, double>([](Cfg& c) -> double& { return c.omega_min; })},
+      {"estimator.nodes", "integer", "samples in the quadrature's interpolant, 2..8", "nodes",
+       "nodes", io::value<Cfg, int>([](Cfg& c) -> int& { return c.nodes; })},
+      {"estimator.reanchor", "number", "re-anchoring period once settled [s]; 0: never", "reanchor",
+       "reanchor", io::value<Cfg, double>([](Cfg& c) -> double& { return c.reanchor; })},
+      {"estimator.decorrelate", "boolean",
+       "keep Psi's columns decorrelated (exact; needs equal gains)", "decorrelate", "decorrelate",
+       io::value<Cfg, bool>([](Cfg& c) -> bool& { return c.decorrelate; })},
+      {"estimator.clock", "string", "clock of the extension and gradient: t or tau = t^n", "clock",
+       "clock",
+       io::choice<Cfg, Clock>([](Cfg& c) -> Clock& { return c.clock; },
+                              {{"t", Clock::t}, {"tau", Clock::tau}}, "must be")},
+      {"estimator.settle_w", "number",
+       "settled once the share of the initial error left is below this", "settle_w", "settle_w",
+       io::value<Cfg, double>([](Cfg& c) -> double& { return c.settle_w; })},
+  };
+}
+
+}  // namespace
+
+const KeyTable<Cfg>& table() {
+  static const KeyTable<Cfg> t(rows(), Cfg{});
+  return t;
+}
+
+std::span<const ConfigKey> estimator_docs() {
+  return table().docs().subspan(signal_keys);
+}
+
+void read_estimator(ConfigReader& config, Cfg& cfg) {
+  table().read(config, "", cfg);
+}
+
+void check(const ConfigReader& config, const Cfg& cfg) {
+  table().report(config, "", cfg.validate());
+}
+
+bool read(ConfigReader& config, Cfg& cfg) {
+  cfg.n = config.require<double>("signal.n");
+  const auto t0 = config.find<double>("signal.t0");
+  if (t0) cfg.t0 = *t0;
+  read_estimator(config, cfg);
+  check(config, cfg);  // with the default t0 = 1 when t0 comes from the data
+  return t0.has_value();
+}
+
+}  // namespace chirp_cli
+
 namespace {
 
 using Estimator = dremlib::chirp::Estimator<double>;
-
-constexpr ConfigKey chirp_keys[] = {
-    {"signal.n", "number", "", "exponent of the phase w0 t^n, > 1"},
-    {"signal.t0", "number", "first t", "start of the data (> 0); earlier rows are rejected"},
-    DREM_CHIRP_ESTIMATOR_KEYS};
 
 class Chirp final : public Model {
  public:
@@ -70,12 +160,8 @@ class Chirp final : public Model {
 
 std::unique_ptr<Model> make_chirp(ConfigReader& config) {
   dremlib::chirp::Config<double> cfg;
-  cfg.n = config.require<double>("signal.n");
-  const auto t0 = config.find<double>("signal.t0");
-  if (t0) cfg.t0 = *t0;
-  chirp_cli::read_estimator(config, cfg);
-  chirp_cli::check(config, cfg);  // with the default t0 = 1 when t0 comes from the data
-  return std::make_unique<Chirp>(cfg, t0.has_value());
+  const bool t0_given = chirp_cli::read(config, cfg);
+  return std::make_unique<Chirp>(cfg, t0_given);
 }
 
 }  // namespace
@@ -84,7 +170,7 @@ const ModelAdapter& chirp_model() {
   static const ModelAdapter adapter{
       .name = "chirp",
       .summary = "A, omega0, phi of y = A sin(omega0 t^n + phi), n known ([Korotina2020])",
-      .keys = chirp_keys,
+      .keys = chirp_cli::table().docs(),
       .make = make_chirp,
   };
   return adapter;

@@ -4,8 +4,8 @@
 //   drem estimate mechanical --input log.csv --set columns.torque=torque_meas
 // Input columns t, theta (angle [rad], wrapped or not), torque [N m] (their names set by
 // columns.theta and columns.torque); output columns t, j, f, tau_L, w, converged (1 or 0).
-// The keys are those of the PMSM model's stage 2 (mechanical_keys.hpp) at the top level; the
-// library's dremlib::mechanical::Estimator does the work.
+// The keys are those of the PMSM model's stage 2 (mechanical_keys.hpp) at the top level, in one
+// table with preset and the columns; the library's dremlib::mechanical::Estimator does the work.
 #include <memory>
 #include <string>
 #include <vector>
@@ -20,19 +20,29 @@ namespace {
 
 using Cfg = dremlib::mechanical::Config<double>;
 
-const std::vector<ConfigKey>& mechanical_key_docs() {
-  static const std::vector<ConfigKey> k = {
-      {"preset", "string", "\"measured\"",
+// The model's keys: preset and the input columns (read by make_mechanical), then the Config's;
+// defaults shown from the measured preset, the model's default.
+std::vector<Key<Cfg>> mechanical_key_rows() {
+  std::vector<Key<Cfg>> k = {
+      {"preset", "string",
        "measured (measured data at ~1 kHz, quantised encoder: betas 20, 40, 80), default (the "
-       "PMSM model's stage 2: betas 50, 75, 100) or paper ([Pyrkin2023]'s stage 2); keys set below "
-       "override it"},
-      {"columns.theta", "string", "\"theta\"", "input column holding the angle [rad]"},
-      {"columns.torque", "string", "\"torque\"",
-       "input column holding the torque [N m] (j, f, tau_L take its unit)"},
-      DREM_MECHANICAL_FILTER_KEYS("", "[20, 40, 80]"),
-      DREM_MECHANICAL_DREM_KEYS("", "1", "500", "prior (j, f, tau_L)"),
+       "PMSM model's stage 2: betas 50, 75, 100) or paper ([Pyrkin2023]'s stage 2); keys set "
+       "below override it",
+       "", "", key_io::read_by_model<Cfg>("\"measured\"")},
+      {"columns.theta", "string", "input column holding the angle [rad]", "", "",
+       key_io::read_by_model<Cfg>("\"theta\"")},
+      {"columns.torque", "string",
+       "input column holding the torque [N m] (j, f, tau_L take its unit)", "", "",
+       key_io::read_by_model<Cfg>("\"torque\"")},
   };
+  for (auto& m : mechanical_keys::keys()) k.push_back(std::move(m));
   return k;
+}
+
+const KeyTable<Cfg>& mechanical_table() {
+  static const KeyTable<Cfg> table(mechanical_key_rows(), Cfg::measured(),
+                                   {{"default", Cfg{}}, {"paper", Cfg::paper()}});
+  return table;
 }
 
 class Mechanical final : public Model {
@@ -87,8 +97,8 @@ std::unique_ptr<Model> make_mechanical(ConfigReader& config) {
     config.fail("preset",
                 "expected \"measured\", \"default\" or \"paper\", got \"" + preset + "\"");
   }
-  mechanical_keys::read(config, "", c);
-  mechanical_keys::check(config, "", c.validate());
+  mechanical_table().read(config, "", c);
+  mechanical_table().report(config, "", c.validate());
   return std::make_unique<Mechanical>(c, std::move(theta), std::move(torque));
 }
 
@@ -98,7 +108,7 @@ const ModelAdapter& mechanical_model() {
   static const ModelAdapter adapter{
       .name = "mechanical",
       .summary = "rotor mechanics: inertia j, friction f, load tau_L from an angle and a torque",
-      .keys = mechanical_key_docs(),
+      .keys = mechanical_table().docs(),
       .make = make_mechanical,
   };
   return adapter;

@@ -3,15 +3,94 @@
 // Input columns t, theta (mechanical angle [rad], wrapped or not), i_alpha, i_beta [A], u_alpha,
 // u_beta [V] (the voltage applied from this row's t to the next); output columns t, R, L,
 // lambda_m, j, f, tau_L, stage1_w, stage2_w, stage1_converged, stage2_converged (1 or 0).
-// The keys are those of pmsm.hpp; the library's dremlib::pmsm::Estimator does the work.
+// The keys are the table of pmsm.hpp, defined here; the library's dremlib::pmsm::Estimator does
+// the work.
 #include <memory>
 
 #include "columns.hpp"
 #include "drem/models/pmsm/estimator.hpp"
+#include "mechanical_keys.hpp"
 #include "model.hpp"
 #include "pmsm.hpp"
 
 namespace dremcli {
+
+namespace pmsm_keys {
+
+namespace {
+
+std::vector<Key<Cfg>> rows() {
+  namespace io = key_io;
+  using Drem = mechanical_keys::Drem;
+  using Mech = mechanical_keys::Mech;
+  using dremlib::pmsm::Stage2Torque;
+  std::vector<Key<Cfg>> k = {
+      {"preset", "string",
+       "default (works untuned: settles, normalises, accumulates) or paper ([Pyrkin2023]'s own "
+       "settings); keys set below override the preset",
+       "", "", io::read_by_model<Cfg>("\"default\"")},
+      {"motor.pole_pairs", "integer", "number of pole pairs n_p (required)", "pole_pairs",
+       "pole_pairs", io::read_by_model<Cfg>("")},
+      {"stage1.alphas", "array of numbers", "filter constants alpha [rad/s], >= 2", "stage1.alphas",
+       "", io::constants<Cfg, 4>([](Cfg & c) -> auto& { return c.stage1.alphas; })},
+      {"stage1.post_filter", "number", "rate a of the post-filter a/(p+a) [rad/s]; 0: none",
+       "stage1.post_filter", "",
+       io::value<Cfg, double>([](Cfg& c) -> double& { return c.stage1.post_filter; })},
+      {"stage1.voltage_hold", "string", "hold of u: zero_order or first_order",
+       "stage1.voltage_hold", "",
+       io::hold<Cfg>([](Cfg& c) -> dremlib::Hold& { return c.stage1.voltage_hold; })},
+      {"stage1.current_hold", "string", "hold of i", "stage1.current_hold", "",
+       io::hold<Cfg>([](Cfg& c) -> dremlib::Hold& { return c.stage1.current_hold; })},
+      {"stage1.angle_hold", "string", "hold of C(theta)", "stage1.angle_hold", "",
+       io::hold<Cfg>([](Cfg& c) -> dremlib::Hold& { return c.stage1.angle_hold; })},
+  };
+  for (auto& d : nest<Cfg, Drem>(mechanical_keys::drem_keys("prior (R, L, lambda_m)"), "stage1.",
+                                 "stage1", [](Cfg& c) -> Drem& { return c.stage1.drem; })) {
+    k.push_back(std::move(d));
+  }
+  for (auto& m : nest<Cfg, Mech>(mechanical_keys::keys(), "stage2.", "stage2",
+                                 [](Cfg& c) -> Mech& { return c.stage2; })) {
+    k.push_back(std::move(m));
+  }
+  k.push_back(
+      {"stage2.torque", "string",
+       "per_unit_flux (n_p i^T J C, scaled by lambda_m-hat) or estimated_flux (the "
+       "paper's n_p i^T J lambda-hat)",
+       "stage2_torque", "",
+       io::choice<Cfg, Stage2Torque>([](Cfg& c) -> Stage2Torque& { return c.stage2_torque; },
+                                     {{"per_unit_flux", Stage2Torque::per_unit_flux},
+                                      {"estimated_flux", Stage2Torque::estimated_flux}})});
+  return k;
+}
+
+}  // namespace
+
+const KeyTable<Cfg>& table() {
+  static const KeyTable<Cfg> t(rows(), Cfg{}, {{"paper", Cfg::paper()}});
+  return t;
+}
+
+Cfg read(ConfigReader& r, const std::string& prefix, std::int64_t default_pole_pairs) {
+  const std::string preset = r.get(prefix + "preset", "default");
+  if (preset != "default" && preset != "paper") {
+    r.fail(prefix + "preset", "expected \"default\" or \"paper\", got \"" + preset + "\"");
+  }
+  const std::string pp_key = prefix + "motor.pole_pairs";
+  const auto pole_pairs = default_pole_pairs > 0 ? r.get<std::int64_t>(pp_key, default_pole_pairs)
+                                                 : r.require<std::int64_t>(pp_key);
+  if (pole_pairs < 1 || pole_pairs > 1000) {
+    r.fail(pp_key, "the number of pole pairs must be a positive integer, got " +
+                       std::to_string(pole_pairs));
+  }
+  Cfg c = preset == "paper" ? Cfg::paper(int(pole_pairs)) : Cfg{};
+  c.pole_pairs = int(pole_pairs);
+  table().read(r, prefix, c);
+  // The library's own checks, reported under the same keys (prefixed for the scenario).
+  table().report(r, prefix, c.validate());
+  return c;
+}
+
+}  // namespace pmsm_keys
 
 namespace {
 

@@ -30,24 +30,141 @@
 
 namespace dremcli {
 
+namespace timevarying_cli {
+
+namespace {
+
+std::vector<Key<Settings>> estimator_rows() {
+  namespace io = key_io;
+  namespace tv = dremlib::timevarying;
+  KeyIo<Settings> lambdas{
+      [](ConfigReader& config, const std::string& key, Settings& s) {
+        const auto ls = config.find<std::vector<double>>(key);
+        if (!ls) return;
+        if (ls->empty()) config.fail(key, "must name at least one filter constant");
+        if (ls->size() > static_cast<std::size_t>(tv::max_banks)) {
+          config.fail(key, "at most " + std::to_string(tv::max_banks) + " filter constants, got " +
+                               std::to_string(ls->size()));
+        }
+        s.lambda_count = static_cast<int>(ls->size());
+        for (std::size_t i = 0; i < ls->size(); ++i) s.lambdas[i] = (*ls)[i];
+      },
+      [](const Settings& s) {
+        return s.lambda_count == 0
+                   ? std::string("1, 2, ..., unknowns")
+                   : io::show_numbers(s.lambdas.data(), static_cast<std::size_t>(s.lambda_count));
+      },
+      ""};
+  KeyIo<Settings> theta0{[](ConfigReader& config, const std::string& key, Settings& s) {
+                           const auto th = config.find<std::vector<double>>(key);
+                           if (!th) return;
+                           if (th->size() > static_cast<std::size_t>(tv::max_states)) {
+                             config.fail(key, "at most " + std::to_string(tv::max_states) +
+                                                  " values, got " + std::to_string(th->size()));
+                           }
+                           s.theta0_count = static_cast<int>(th->size());
+                           for (std::size_t i = 0; i < th->size(); ++i) s.theta0[i] = (*th)[i];
+                         },
+                         [](const Settings& s) {
+                           return s.theta0_count == 0
+                                      ? std::string("zeros")
+                                      : io::show_numbers(s.theta0.data(),
+                                                         static_cast<std::size_t>(s.theta0_count));
+                         },
+                         ""};
+  std::vector<Key<Settings>> rows = {
+      {"estimator.preset", "string",
+       "default (scale-free, measured) or paper (the paper's settings); other keys override it", "",
+       "", io::read_by_model<Settings>("\"default\"")},
+      {"estimator.lambdas", "array of numbers",
+       "filter constants, distinct, > 0, at least one per unknown", "estimator.lambdas", "",
+       lambdas},
+      {"estimator.gamma", "number", "gain of the finite-time estimator", "estimator.gamma", "",
+       io::value<Settings, double>([](Settings& s) -> double& { return s.gamma; })},
+      {"estimator.rho", "number", "exact once w < rho, in (0, 1]", "estimator.rho", "",
+       io::value<Settings, double>([](Settings& s) -> double& { return s.rho; })},
+      {"estimator.normalized", "boolean",
+       "scale-free gain (see normalization) instead of gamma Delta^2", "", "",
+       io::value<Settings, bool>([](Settings& s) -> bool& { return s.normalized; })},
+      {"estimator.normalization", "string",
+       "energy (gamma Delta^2 / int Delta^2) or peak (gamma (Delta / max |Delta|)^2)",
+       "estimator.normalization", "",
+       io::choice<Settings, tv::Normalization>(
+           [](Settings& s) -> tv::Normalization& { return s.normalization; },
+           {{"energy", tv::Normalization::energy}, {"peak", tv::Normalization::peak}}, "must be")},
+      {"estimator.peak_decay", "number", "peak normalisation: forgetting rate [1/s]",
+       "estimator.peak_decay", "",
+       io::value<Settings, double>([](Settings& s) -> double& { return s.peak_decay; })},
+      {"estimator.extension", "string",
+       "kreisselmeier (all samples, carried along the generator) or none (per sample)",
+       "estimator.extension", "",
+       io::choice<Settings, tv::Extension>(
+           [](Settings& s) -> tv::Extension& { return s.extension; },
+           {{"kreisselmeier", tv::Extension::kreisselmeier}, {"none", tv::Extension::none}},
+           "must be")},
+      {"estimator.forgetting", "number", "forgetting rate of the extension [1/s]",
+       "estimator.forgetting", "",
+       io::value<Settings, double>([](Settings& s) -> double& { return s.forgetting; })},
+      {"estimator.initial_error", "boolean",
+       "estimate the error of the first sample of the output (the paper's Remark 2)", "", "",
+       io::value<Settings, bool>([](Settings& s) -> bool& { return s.initial_error; })},
+      {"estimator.theta0", "array of numbers",
+       "prior of every parameter and its derivatives, in parameter order", "estimator.theta0", "",
+       theta0},
+  };
+  // Python keywords (drem.timevarying): each key's last part.
+  for (auto& k : rows) k.alias = k.key.substr(k.key.rfind('.') + 1);
+  return rows;
+}
+
+}  // namespace
+
+const KeyTable<Settings>& estimator_table() {
+  static const KeyTable<Settings> t(estimator_rows(), Settings{}, {{"paper", Settings::paper()}});
+  return t;
+}
+
+void read_settings(ConfigReader& config, Settings& s) {
+  const std::string preset = config.get("estimator.preset", "default");
+  if (preset == "paper") {
+    s = Settings::paper();
+  } else if (preset == "default") {
+    s = Settings{};
+  } else {
+    config.fail("estimator.preset", "must be \"default\" or \"paper\", got \"" + preset + "\"");
+  }
+  estimator_table().read(config, "", s);
+}
+
+}  // namespace timevarying_cli
+
 namespace {
 
 namespace tv = dremlib::timevarying;
 
-constexpr ConfigKey timevarying_keys[] = {
-    {"model.output", "string", "y", "input column holding the output y"},
-    {"model.held", "array of strings", "[]",
-     "input columns held between samples (a regressor of these only: zero-order hold)"},
-    {"parameter.N.name", "string", "", "name of parameter N (its output columns)"},
-    {"parameter.N.regressor", "string", "",
-     "its regressor f_N: an input column, or an expression of input columns and t (muparser; "
-     "constants pi and deg = pi/180, e.g. delta*deg for a rudder logged in degrees)"},
-    {"parameter.N.generator", "string", "polynomial", "polynomial, sinusoid or exponential"},
-    {"parameter.N.degree", "integer", "0", "polynomial: the degree (>= 0)"},
-    {"parameter.N.omega", "number", "", "sinusoid: the known frequency [rad/s]"},
-    {"parameter.N.rate", "number", "", "exponential: the known rate [1/s]"},
-    {"parameter.N.offset", "boolean", "true", "sinusoid, exponential: plus an unknown constant"},
-    DREM_TIMEVARYING_ESTIMATOR_KEYS};
+// The [model] and [[parameter]] keys (read by make_timevarying), then the [estimator] keys.
+const std::vector<ConfigKey>& timevarying_keys() {
+  static const std::vector<ConfigKey> keys = [] {
+    std::vector<ConfigKey> k = {
+        {"model.output", "string", "y", "input column holding the output y"},
+        {"model.held", "array of strings", "[]",
+         "input columns held between samples (a regressor of these only: zero-order hold)"},
+        {"parameter.N.name", "string", "", "name of parameter N (its output columns)"},
+        {"parameter.N.regressor", "string", "",
+         "its regressor f_N: an input column, or an expression of input columns and t (muparser; "
+         "constants pi and deg = pi/180, e.g. delta*deg for a rudder logged in degrees)"},
+        {"parameter.N.generator", "string", "polynomial", "polynomial, sinusoid or exponential"},
+        {"parameter.N.degree", "integer", "0", "polynomial: the degree (>= 0)"},
+        {"parameter.N.omega", "number", "", "sinusoid: the known frequency [rad/s]"},
+        {"parameter.N.rate", "number", "", "exponential: the known rate [1/s]"},
+        {"parameter.N.offset", "boolean", "true",
+         "sinusoid, exponential: plus an unknown constant"},
+    };
+    for (const auto& e : timevarying_cli::estimator_table().docs()) k.push_back(e);
+    return k;
+  }();
+  return keys;
+}
 
 // Input values by column index; the regressors' variables point into it. Fixed capacity, so the
 // addresses handed to muparser never move.
@@ -278,7 +395,7 @@ const ModelAdapter& timevarying_model() {
   static const ModelAdapter adapter{
       .name = "timevarying",
       .summary = "a_k(t) of y' = sum_k a_k(t) f_k from known generators ([Dang2021])",
-      .keys = timevarying_keys,
+      .keys = timevarying_keys(),
       .make = make_timevarying,
   };
   return adapter;

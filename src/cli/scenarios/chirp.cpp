@@ -19,18 +19,25 @@ namespace dremcli {
 
 namespace {
 
-constexpr ConfigKey chirp_scenario_keys[] = {
-    {"signal.n", "number", "3", "exponent of the phase w0 t^n, > 1"},
-    {"signal.A", "number", "1.5", "amplitude"},
-    {"signal.omega0", "number", "2.1", "frequency coefficient w0"},
-    {"signal.phi", "number", "0", "phase [rad]"},
-    {"signal.t0", "number", "1", "first sample and the estimator's t0 [s]"},
-    {"signal.t_end", "number", "8", "last sample [s]"},
-    {"signal.rate", "number", "10000", "samples per second"},
-    {"noise.sd", "number", "0", "standard deviation of white Gaussian noise on y"},
-    {"noise.seed", "integer", "1", "seed of the noise"},
-    {"output.every", "integer", "10", "write every N-th sample to estimates.csv"},
-    DREM_CHIRP_ESTIMATOR_KEYS};
+const std::vector<ConfigKey>& chirp_scenario_keys() {
+  static const std::vector<ConfigKey> keys = [] {
+    std::vector<ConfigKey> k = {
+        {"signal.n", "number", "3", "exponent of the phase w0 t^n, > 1"},
+        {"signal.A", "number", "1.5", "amplitude"},
+        {"signal.omega0", "number", "2.1", "frequency coefficient w0"},
+        {"signal.phi", "number", "0", "phase [rad]"},
+        {"signal.t0", "number", "1", "first sample and the estimator's t0 [s]"},
+        {"signal.t_end", "number", "8", "last sample [s]"},
+        {"signal.rate", "number", "10000", "samples per second"},
+        {"noise.sd", "number", "0", "standard deviation of white Gaussian noise on y"},
+        {"noise.seed", "integer", "1", "seed of the noise"},
+        {"output.every", "integer", "10", "write every N-th sample to estimates.csv"},
+    };
+    for (const auto& e : chirp_cli::estimator_docs()) k.push_back(e);
+    return k;
+  }();
+  return keys;
+}
 
 const std::vector<std::string> columns_list = {
     "y",           "A_true",   "A",           "omega0_true", "omega0",      "phi_true",
@@ -202,7 +209,7 @@ const ScenarioAdapter& chirp_scenario() {
   static const ScenarioAdapter adapter{
       .name = "chirp",
       .summary = "[Korotina2020]: A, omega0, phi of y = A sin(omega0 t^n + phi), paper's example",
-      .keys = chirp_scenario_keys,
+      .keys = chirp_scenario_keys(),
       .make = make_chirp_scenario,
   };
   return adapter;

@@ -12,6 +12,7 @@
 #include <memory>
 #include <stdexcept>
 #include <utility>
+#include <vector>
 
 #include "compare_records.hpp"
 #include "drem/models/timevarying/estimator.hpp"
@@ -26,18 +27,25 @@ namespace {
 
 namespace tv = dremlib::timevarying;
 
-constexpr ConfigKey nomoto_keys[] = {
-    {"plant.a", "array of numbers", "[0, -0.5]",
-     "a(t) = a0 + a1 t + ...: coefficients in rising powers (sets the degree estimated)"},
-    {"plant.b", "array of numbers", "[0, -0.2]", "b(t) likewise"},
-    {"plant.u", "number", "15", "rudder u (constant)"},
-    {"plant.y0", "number", "0", "y(0), the initial yaw rate"},
-    {"duration", "number", "10", "simulated time [s]"},
-    {"rate", "number", "1000", "samples per second"},
-    {"noise.sd", "number", "0", "standard deviation of white Gaussian noise on the measured y"},
-    {"noise.seed", "integer", "1", "seed of the noise"},
-    {"output.every", "integer", "1", "write every N-th sample to estimates.csv"},
-    DREM_TIMEVARYING_ESTIMATOR_KEYS};
+const std::vector<ConfigKey>& nomoto_keys() {
+  static const std::vector<ConfigKey> keys = [] {
+    std::vector<ConfigKey> k = {
+        {"plant.a", "array of numbers", "[0, -0.5]",
+         "a(t) = a0 + a1 t + ...: coefficients in rising powers (sets the degree estimated)"},
+        {"plant.b", "array of numbers", "[0, -0.2]", "b(t) likewise"},
+        {"plant.u", "number", "15", "rudder u (constant)"},
+        {"plant.y0", "number", "0", "y(0), the initial yaw rate"},
+        {"duration", "number", "10", "simulated time [s]"},
+        {"rate", "number", "1000", "samples per second"},
+        {"noise.sd", "number", "0", "standard deviation of white Gaussian noise on the measured y"},
+        {"noise.seed", "integer", "1", "seed of the noise"},
+        {"output.every", "integer", "1", "write every N-th sample to estimates.csv"},
+    };
+    for (const auto& e : timevarying_cli::estimator_table().docs()) k.push_back(e);
+    return k;
+  }();
+  return keys;
+}
 
 class NomotoScenario final : public Simulation {
  public:
@@ -214,7 +222,7 @@ const ScenarioAdapter& nomoto_scenario() {
   static const ScenarioAdapter adapter{
       .name = "nomoto",
       .summary = "[Dang2021]: a(t), b(t) of Nomoto ship steering y' = a y|y| + b u (figs. 1-3)",
-      .keys = nomoto_keys,
+      .keys = nomoto_keys(),
       .make = make_nomoto,
   };
   return adapter;

@@ -14,19 +14,20 @@ using dremlib::pmsm::Estimator;
 using dremlib::pmsm::SampleStatus;
 using dremlib::pmsm::Stage2Torque;
 
+// Whether p names the field `key` ("pole_pairs", or "stage1.alphas": scope "stage1", key "alphas").
 bool has(const dremlib::Problems& p, const char* key) {
   for (const auto& q : p) {
-    if (std::string(q.key) == key) return true;
+    if ((q.scope ? std::string(q.scope) + "." : std::string()) + q.key == key) return true;
   }
   return false;
 }
 
 TEST(PmsmConfig, pole_pairs_are_required_and_must_be_positive) {
   Config<double> c;
-  EXPECT_TRUE(has(c.validate(), "motor.pole_pairs"));
+  EXPECT_TRUE(has(c.validate(), "pole_pairs"));
   EXPECT_EQ(c.validate().size(), 1u);  // nothing else is missing
   c.pole_pairs = -3;
-  EXPECT_TRUE(has(c.validate(), "motor.pole_pairs"));
+  EXPECT_TRUE(has(c.validate(), "pole_pairs"));
   c.pole_pairs = 4;
   EXPECT_TRUE(c.validate().ok());
   EXPECT_TRUE(Config<double>::paper().validate().ok());
@@ -47,7 +48,7 @@ TEST(PmsmConfig, problems_name_the_stage_and_key) {
                           "stage2.rho", "stage2.start"}) {
     EXPECT_TRUE(has(p, key)) << key;
   }
-  EXPECT_FALSE(has(p, "motor.pole_pairs"));
+  EXPECT_FALSE(has(p, "pole_pairs"));
 }
 
 TEST(PmsmConfig, a_stage2_prior_per_unit_flux_needs_a_flux_prior) {
@@ -84,7 +85,7 @@ TEST(PmsmConfig, priors_are_the_estimates_before_the_data_start) {
 TEST(PmsmConfig, an_invalid_configuration_estimates_nothing_and_says_so) {
   Estimator<double> est(Config<double>{});  // no pole pairs
   EXPECT_FALSE(est.valid());
-  EXPECT_TRUE(has(est.problems(), "motor.pole_pairs"));
+  EXPECT_TRUE(has(est.problems(), "pole_pairs"));
   const auto& e = est.update({0.0, 0.1, 1.0, 0.0, 10.0, 0.0});
   EXPECT_EQ(e.status, SampleStatus::invalid_config);
   EXPECT_EQ(e.R, 0.0);

@@ -18,19 +18,22 @@ class TimeVaryingConfig : public ::testing::Test {};
 using Scalars = ::testing::Types<float, double>;
 TYPED_TEST_SUITE(TimeVaryingConfig, Scalars);
 
+/// A problem's field: "scope.key" ("estimator.lambdas", "parameter.1.omega"), or the key.
+std::string field(const dremlib::Problem& item) {
+  return (item.scope ? std::string(item.scope) + "." : std::string()) + item.key;
+}
+
 /// Whether the problems include one under key whose message contains `words`.
 bool has(const dremlib::Problems& p, const char* key, const char* words = "") {
   for (const auto& item : p) {
-    if (std::strcmp(item.key, key) == 0 && std::strstr(item.message, words) != nullptr) {
-      return true;
-    }
+    if (field(item) == key && std::strstr(item.message, words) != nullptr) return true;
   }
   return false;
 }
 
 std::string dump(const dremlib::Problems& p) {
   std::string s;
-  for (const auto& item : p) s += std::string(item.key) + ": " + item.message + "\n";
+  for (const auto& item : p) s += field(item) + ": " + item.message + "\n";
   return s;
 }
 

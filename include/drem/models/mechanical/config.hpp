@@ -18,8 +18,8 @@
 
 namespace dremlib::mechanical {
 
-/// The keys the mechanical configuration reports its problems under (the PMSM model prefixes
-/// them with "stage2.").
+/// The keys the mechanical configuration reports its problems under (the PMSM model reports them
+/// in the scope of its member stage2).
 struct Keys {
   const char* betas = "betas";
   const char* theta_hold = "theta_hold";

@@ -52,6 +52,20 @@ struct Stage1Config {
   Hold angle_hold = Hold::first_order;  ///< the hold of C(theta)
   /// Start, scaling, extension, estimator; prior (R, L, lambda_m).
   DremSettings<S> drem;
+
+  /// Problems named by field ("alphas", "post_filter", ...; the back end's as DremSettings names
+  /// them: "gamma", "theta0", ...).
+  Problems validate() const {
+    Problems p = alphas.validate("alphas", 2);
+    p.check(!(std::isfinite(post_filter) && post_filter >= S(0)), "post_filter",
+            "must be finite and >= 0 [rad/s] (0: no post-filter)");
+    const auto hold_ok = [](Hold h) { return h == Hold::zero_order || h == Hold::first_order; };
+    p.check(!hold_ok(voltage_hold), "voltage_hold", "unknown hold");
+    p.check(!hold_ok(current_hold), "current_hold", "unknown hold");
+    p.check(!hold_ok(angle_hold), "angle_hold", "unknown hold");
+    p.append(drem.validate(mechanical::DremKeys{}));
+    return p;
+  }
 };
 
 template <Real S, int MaxAlphas = 4, int MaxBetas = 4>
@@ -81,48 +95,23 @@ struct Config {
     return c;
   }
 
+  /// Problems are named by field: pole_pairs, stage2_torque, and each stage's own names in the
+  /// scope of its member (scope "stage1", key "alphas"; scope "stage2", key "theta0").
   Problems validate() const {
     Problems p;
-    p.check(pole_pairs < 1, "motor.pole_pairs",
-            "required: the number of pole pairs, a positive integer");
-    p.append(stage1.alphas.validate("stage1.alphas", 2));
-    p.check(!(std::isfinite(stage1.post_filter) && stage1.post_filter >= S(0)),
-            "stage1.post_filter", "must be finite and >= 0 [rad/s] (0: no post-filter)");
-    const auto hold_ok = [](Hold h) { return h == Hold::zero_order || h == Hold::first_order; };
-    p.check(!hold_ok(stage1.voltage_hold), "stage1.voltage_hold", "unknown hold");
-    p.check(!hold_ok(stage1.current_hold), "stage1.current_hold", "unknown hold");
-    p.check(!hold_ok(stage1.angle_hold), "stage1.angle_hold", "unknown hold");
-    p.append(stage1.drem.validate(stage1_keys()));
-    p.append(stage2.validate(stage2_keys()));
+    p.check(pole_pairs < 1, "pole_pairs", "required: the number of pole pairs, a positive integer");
+    p.append(stage1.validate(), "stage1");
+    p.append(stage2.validate(), "stage2");
     p.check(stage2_torque != Stage2Torque::per_unit_flux &&
                 stage2_torque != Stage2Torque::estimated_flux,
-            "stage2.torque", "unknown torque signal");
+            "stage2_torque", "unknown torque signal");
     p.check(stage2_torque == Stage2Torque::per_unit_flux && !stage2.drem.theta0.isZero() &&
                 !(stage1.drem.theta0(2) > S(0)),
-            "stage2.theta0",
+            "theta0",
             "a nonzero stage-2 prior with the per-unit-flux torque needs a positive "
-            "stage-1 lambda_m prior");
+            "stage-1 lambda_m prior",
+            "stage2");
     return p;
-  }
-
-  static mechanical::DremKeys stage1_keys() {
-    return {"stage1.extension",
-            "stage1.forgetting",
-            "stage1.mu",
-            "stage1.start",
-            "stage1.settle_time_constants",
-            "stage1.gamma",
-            "stage1.rho",
-            "stage1.peak_decay",
-            "stage1.theta0"};
-  }
-  static mechanical::Keys stage2_keys() {
-    return {"stage2.betas",
-            "stage2.theta_hold",
-            "stage2.torque_hold",
-            {"stage2.extension", "stage2.forgetting", "stage2.mu", "stage2.start",
-             "stage2.settle_time_constants", "stage2.gamma", "stage2.rho", "stage2.peak_decay",
-             "stage2.theta0"}};
   }
 };
 

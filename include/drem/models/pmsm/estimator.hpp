@@ -90,7 +90,7 @@ class Estimator {
       m.drem.theta0 =
           lm0 > S(0) ? Vector<S, 3>(cfg_.stage2.drem.theta0 / lm0) : Vector<S, 3>::Zero();
     }
-    stage2_ = Mechanical(m, Config::stage2_keys());
+    stage2_ = Mechanical(m);
     reset();
   }
 

@@ -22,8 +22,9 @@
 // mixing, gamma = 1000 on the raw Delta, rho = 1 (divide by 1 - w as soon as w < 1:
 // w only falls to 0.956 in the Nomoto example).
 //
-// validate() reports every problem under the key the drem command uses for it
-// ("parameter.1.omega", "estimator.lambdas", ...), parameters counted from 0.
+// validate() names every problem by field: key "lambdas" in the scope "estimator" (the member
+// Config::estimator), key "omega" in the scope "parameter.1" (Config::parameter[1]), "parameter"
+// for the list itself.
 #pragma once
 
 #include <array>
@@ -169,16 +170,9 @@ struct Settings {
 };
 
 namespace detail {
-// Static key strings for the problems of parameter k (0-based, as in the drem command's keys).
-inline constexpr const char* degree_key[max_parameters] = {
-    "parameter.0.degree", "parameter.1.degree", "parameter.2.degree", "parameter.3.degree"};
-inline constexpr const char* omega_key[max_parameters] = {"parameter.0.omega", "parameter.1.omega",
-                                                          "parameter.2.omega", "parameter.3.omega"};
-inline constexpr const char* rate_key[max_parameters] = {"parameter.0.rate", "parameter.1.rate",
-                                                         "parameter.2.rate", "parameter.3.rate"};
-inline constexpr const char* generator_key[max_parameters] = {
-    "parameter.0.generator", "parameter.1.generator", "parameter.2.generator",
-    "parameter.3.generator"};
+// Static scope strings for the problems of parameter k (Config::parameter[k]).
+inline constexpr const char* parameter_scope[max_parameters] = {"parameter.0", "parameter.1",
+                                                                "parameter.2", "parameter.3"};
 }  // namespace detail
 
 template <Real S>
@@ -267,26 +261,27 @@ struct Config {
     bool generators_ok = true;
     for (int k = 0; k < parameters; ++k) {
       const auto& a = parameter[static_cast<std::size_t>(k)];
+      const char* const scope = detail::parameter_scope[k];
       switch (a.generator) {
         case GeneratorKind::polynomial:
-          generators_ok &= !p.check(a.degree < 0, detail::degree_key[k],
-                                    "a polynomial's degree must be 0 or more");
+          generators_ok &=
+              !p.check(a.degree < 0, "degree", "a polynomial's degree must be 0 or more", scope);
           break;
         case GeneratorKind::sinusoid:
-          generators_ok &= !p.check(std::isnan(a.omega), detail::omega_key[k],
-                                    "a sinusoid needs its known frequency omega [rad/s]");
+          generators_ok &= !p.check(std::isnan(a.omega), "omega",
+                                    "a sinusoid needs its known frequency omega [rad/s]", scope);
           generators_ok &=
-              !p.check(!std::isnan(a.omega) && !(std::isfinite(a.omega) && a.omega > S(0)),
-                       detail::omega_key[k], "omega must be finite and > 0 [rad/s]");
+              !p.check(!std::isnan(a.omega) && !(std::isfinite(a.omega) && a.omega > S(0)), "omega",
+                       "omega must be finite and > 0 [rad/s]", scope);
           break;
         case GeneratorKind::exponential:
-          generators_ok &= !p.check(std::isnan(a.rate), detail::rate_key[k],
-                                    "an exponential needs its known rate [1/s]");
-          generators_ok &= !p.check(std::isinf(a.rate), detail::rate_key[k], "rate must be finite");
+          generators_ok &= !p.check(std::isnan(a.rate), "rate",
+                                    "an exponential needs its known rate [1/s]", scope);
+          generators_ok &= !p.check(std::isinf(a.rate), "rate", "rate must be finite", scope);
           break;
         default:
-          generators_ok &= !p.check(true, detail::generator_key[k],
-                                    "must be polynomial, sinusoid or exponential");
+          generators_ok &=
+              !p.check(true, "generator", "must be polynomial, sinusoid or exponential", scope);
           break;
       }
     }
@@ -298,9 +293,10 @@ struct Config {
     }
     const int q = states(), unknown = unknowns();
     const Settings<S>& e = estimator;
+    Problems s;  // the estimator settings', named in the scope of the member estimator
     if (e.lambda_count > 0) {
       const int n = e.lambda_count;
-      if (!p.check(n > max_banks, "estimator.lambdas",
+      if (!s.check(n > max_banks, "lambdas",
                    "more filter constants than the model is built for (max_banks = 9)")) {
         bool positive = true, distinct = true;
         for (int i = 0; i < n; ++i) {
@@ -310,37 +306,37 @@ struct Config {
             distinct = distinct && e.lambdas[static_cast<std::size_t>(j)] != l;
           }
         }
-        p.check(!positive, "estimator.lambdas", "every filter constant must be finite and > 0");
-        p.check(!distinct, "estimator.lambdas",
+        s.check(!positive, "lambdas", "every filter constant must be finite and > 0");
+        s.check(!distinct, "lambdas",
                 "filter constants must be distinct (equal ones give equal rows: Delta = 0)");
-        p.check(n < unknown, "estimator.lambdas",
+        s.check(n < unknown, "lambdas",
                 e.initial_error ? "fewer filter constants than unknowns (the parameters' "
                                   "generator states, and e(0) with initial_error)"
                                 : "fewer filter constants than unknowns (the parameters' "
                                   "generator states)");
       }
     }
-    p.check(e.extension != Extension::none && e.extension != Extension::kreisselmeier,
-            "estimator.extension", "must be none or kreisselmeier");
-    p.check(!(std::isfinite(e.forgetting) && e.forgetting >= S(0)), "estimator.forgetting",
+    s.check(e.extension != Extension::none && e.extension != Extension::kreisselmeier, "extension",
+            "must be none or kreisselmeier");
+    s.check(!(std::isfinite(e.forgetting) && e.forgetting >= S(0)), "forgetting",
             "must be finite and >= 0");
-    p.check(!(std::isfinite(e.gamma) && e.gamma > S(0)), "estimator.gamma",
-            "must be finite and > 0");
-    p.check(!(e.rho > S(0) && e.rho <= S(1)), "estimator.rho", "must lie in (0, 1]");
-    p.check(e.normalization != Normalization::energy && e.normalization != Normalization::peak,
-            "estimator.normalization", "must be energy or peak");
-    p.check(!(std::isfinite(e.peak_decay) && e.peak_decay >= S(0)), "estimator.peak_decay",
+    s.check(!(std::isfinite(e.gamma) && e.gamma > S(0)), "gamma", "must be finite and > 0");
+    s.check(!(e.rho > S(0) && e.rho <= S(1)), "rho", "must lie in (0, 1]");
+    s.check(e.normalization != Normalization::energy && e.normalization != Normalization::peak,
+            "normalization", "must be energy or peak");
+    s.check(!(std::isfinite(e.peak_decay) && e.peak_decay >= S(0)), "peak_decay",
             "must be finite and >= 0");
     if (e.theta0_count != 0) {
-      if (!p.check(e.theta0_count != q, "estimator.theta0",
+      if (!s.check(e.theta0_count != q, "theta0",
                    "needs one value per generator state of the parameters, or none for zeros")) {
         bool finite = true;
         for (int i = 0; i < q; ++i) {
           finite = finite && std::isfinite(e.theta0[static_cast<std::size_t>(i)]);
         }
-        p.check(!finite, "estimator.theta0", "every prior value must be finite");
+        s.check(!finite, "theta0", "every prior value must be finite");
       }
     }
+    p.append(s, "estimator");
     return p;
   }
 };
