@@ -78,7 +78,6 @@ class FiniteTime {
   explicit FiniteTime(const Config& cfg) : cfg_(cfg), problems_(cfg.validate()) {
     const Eigen::Index q = cfg_.generator.dim();
     e_.setIdentity(q, q);
-    tmp_.setZero(q);
     reset();
   }
 
@@ -182,7 +181,7 @@ class FiniteTime {
   ExcitationMeter<S> meter_;
   S h_ = S(-1);
   Square e_;
-  Vec xi_, xi_lo_, w_, one_minus_w_, prior_, theta_, tmp_;
+  Vec xi_, xi_lo_, w_, one_minus_w_, prior_, theta_;
 };
 
 }  // namespace dremlib

@@ -143,14 +143,6 @@ class Generator {
     }
   }
 
-  /// Index of the block that holds theta entry i.
-  int block_of(int i) const {
-    for (int k = 0; k < nblocks_; ++k) {
-      if (i >= blocks_[k].offset && i < blocks_[k].offset + blocks_[k].dim) return k;
-    }
-    return -1;
-  }
-
  private:
   Generator& add(GeneratorBlock<S> b) {
     if (b.kind == GeneratorKind::polynomial && b.dim < 1) {
