@@ -1,6 +1,7 @@
 // drem/drem.hpp: the whole header-only core of drem.
 #pragma once
 
+#include "drem/assert.hpp"
 #include "drem/common.hpp"
 #include "drem/estimator/exact_step.hpp"
 #include "drem/estimator/finite_time.hpp"

@@ -15,6 +15,9 @@
 // which defeats store-to-load forwarding (no hardware counters here to confirm it).
 #pragma once
 
+#include <cmath>
+
+#include "drem/assert.hpp"
 #include "drem/common.hpp"
 #include "drem/regression/regression.hpp"
 #include "drem/signal/elementwise_lag.hpp"
@@ -34,6 +37,7 @@ class Kreisselmeier {
   /// a >= 0 is the forgetting rate; q the number of unknowns (needed when Q is Dynamic).
   explicit Kreisselmeier(S a, Hold hold = Hold::first_order, Eigen::Index q = Q)
       : lag_(a, S(1), hold, q, q + 1), q_(q) {
+    DREM_ASSERT(q >= 0 && (Q == Eigen::Dynamic || q == Q));
     products_.setZero(q, q + 1);
     out_.m.setZero(q, q);
     out_.n.setZero(q);

@@ -9,6 +9,7 @@
 
 #include <cmath>
 
+#include "drem/assert.hpp"
 #include "drem/common.hpp"
 #include "drem/signal/compensated.hpp"
 #include "drem/signal/phi_functions.hpp"
@@ -25,8 +26,10 @@ class ElementwiseLag {
     lo_.setZero();
     v_.setZero();
   }
+  /// a >= 0 and b finite (DREM_ASSERT in debug builds).
   ElementwiseLag(S a, S b, Hold hold, Eigen::Index rows = R, Eigen::Index cols = C)
       : a_(a), b_(b), hold_(hold) {
+    DREM_ASSERT(std::isfinite(a) && a >= S(0) && std::isfinite(b));
     hi_.setZero(rows, cols);
     lo_.setZero(rows, cols);
     v_.setZero(rows, cols);

@@ -18,6 +18,7 @@
 #include <array>
 #include <cmath>
 
+#include "drem/assert.hpp"
 #include "drem/common.hpp"
 #include "drem/signal/compensated.hpp"
 #include "drem/signal/discretization.hpp"
@@ -33,11 +34,13 @@ class LagChain {
 
   LagChain() = default;
 
-  /// Filter constant l > 0 (checked by the model that builds the chain), one hold for all.
+  /// Filter constant l > 0, finite (the model that builds the chain has checked it; DREM_ASSERT
+  /// in debug builds), one hold for all.
   LagChain(S l, Hold hold) : LagChain(l, same(hold)) {}
 
-  /// Filter constant l > 0, holds[ch] the hold of channel ch.
+  /// Filter constant l > 0, finite, holds[ch] the hold of channel ch.
   LagChain(S l, const Holds& holds) : l_(l) {
+    DREM_ASSERT(std::isfinite(l) && l > S(0));
     Matrix<S, K, K> a = Matrix<S, K, K>::Zero();
     for (int i = 0; i < K; ++i) {
       a(i, i) = -l;

@@ -37,6 +37,7 @@
 #include <string>
 #include <vector>
 
+#include "drem/assert.hpp"
 #include "drem/sim/clarke_park.hpp"
 #include "drem/sim/pmsm_plant.hpp"
 
@@ -127,9 +128,12 @@ struct FocOutput {
 class FocController {
  public:
   /// cfg: gains, references, limits; model: the controller's nominal motor (n_p; L and lam_m for
-  /// decoupling); period: control period h [s]. The configuration is assumed valid.
+  /// decoupling); period: control period h > 0 [s]. A configuration that validate() accepts
+  /// (the drive checks it; DREM_ASSERT in debug builds).
   FocController(const FocConfig& cfg, const MotorParams& model, double period)
-      : cfg_(cfg), model_(model), h_(period) {}
+      : cfg_(cfg), model_(model), h_(period) {
+    DREM_ASSERT(cfg.validate().empty() && period > 0.0);
+  }
 
   /// One control step at instant m.t (paper's FOC; equations in the file comment).
   FocOutput update(const FocMeasurement& m) {

@@ -204,7 +204,7 @@ class Estimator {
         problems_(cfg.validate()),
         reg_(Time(problems_.ok() ? cfg.n : S(3)), Time(problems_.ok() ? cfg.t0 : S(1)),
              problems_.ok() ? cfg.nodes : 2),
-        ext_(cfg.a, S(1), Hold::first_order) {
+        ext_(problems_.ok() ? cfg.a : S(1), S(1), Hold::first_order) {
     gcfg_ = typename Gradient<S, 3>::Config(3);
     gcfg_.gamma = cfg.gamma;
     reset();

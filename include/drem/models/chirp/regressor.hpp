@@ -44,6 +44,7 @@
 
 #include <cmath>
 
+#include "drem/assert.hpp"
 #include "drem/common.hpp"
 #include "drem/signal/compensated.hpp"
 
@@ -59,12 +60,15 @@ class Regressor {
   using Mat3 = Matrix<S, 3, 3>;
 
   Regressor() = default;
-  /// n > 1, t0 > 0 (defines kappa = n t0^(n-1)), 2 <= nodes <= max_nodes (checked by Config).
+  /// n > 1, t0 > 0, both finite (defines kappa = n t0^(n-1)), 2 <= nodes <= max_nodes (checked
+  /// by Config::validate(); DREM_ASSERT in debug builds).
   Regressor(Time n, Time t0, int nodes)
       : n_(n),
         int_n_(n == std::floor(n) && n <= Time(max_integer_n) ? int(n) : 0),
         nodes_(nodes),
         kappa_(S(n * std::pow(t0, n - Time(1)))) {
+    DREM_ASSERT(std::isfinite(n) && n > Time(1) && std::isfinite(t0) && t0 > Time(0) &&
+                nodes >= 2 && nodes <= max_nodes);
     reset();
   }
 

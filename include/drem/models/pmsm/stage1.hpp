@@ -26,6 +26,7 @@
 
 #include <cmath>
 
+#include "drem/assert.hpp"
 #include "drem/common.hpp"
 #include "drem/models/mechanical/finite_time_drem.hpp"
 #include "drem/models/pmsm/config.hpp"
@@ -47,8 +48,10 @@ class Stage1 {
   using Lag = LagChain<S, 1, 6>;
 
   Stage1() = default;
-  /// The configuration is assumed valid (Config::validate() of the model checks it).
+  /// A configuration that the model's Config::validate() accepts (checked by DREM_ASSERT).
   explicit Stage1(const Config& cfg) : cfg_(cfg), k_(cfg.alphas.size()) {
+    DREM_ASSERT(cfg.alphas.validate("alphas", 2).ok() && std::isfinite(cfg.post_filter) &&
+                cfg.post_filter >= S(0) && cfg.drem.validate({}).ok());
     const Hold ih = cfg_.current_hold, ch = cfg_.angle_hold, vh = cfg_.voltage_hold;
     for (int a = 0; a < k_; ++a) lag_[a] = Lag(cfg_.alphas[a], {ih, ih, ch, ch, vh, vh});
     const S pf = cfg_.post_filter;

@@ -32,6 +32,7 @@
 #include <cmath>
 #include <cstddef>
 
+#include "drem/assert.hpp"
 #include "drem/common.hpp"
 #include "drem/estimator/generator.hpp"
 #include "drem/models/timevarying/config.hpp"
@@ -52,9 +53,10 @@ class FilterBank {
 
   FilterBank() = default;
 
-  /// Builds the banks of a configuration that validate() accepts.
+  /// Builds the banks of a configuration that validate() accepts (DREM_ASSERT in debug builds).
   explicit FilterBank(const Config<S>& cfg)
       : q_(cfg.states()), u_(cfg.unknowns()), k_(cfg.parameters), r_(cfg.banks()) {
+    DREM_ASSERT(cfg.validate().ok());
     const auto gen = cfg.template generator<Dyn, max_unknowns>();
     const typename Generator<S, Dyn, max_unknowns>::Square gall = gen.matrix();
     const auto g = gall.topLeftCorner(q_, q_);  // the parameters' blocks (e(0) is constant)
