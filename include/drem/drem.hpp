@@ -3,6 +3,7 @@
 
 #include "drem/assert.hpp"
 #include "drem/common.hpp"
+#include "drem/estimator/drem_stage.hpp"
 #include "drem/estimator/exact_step.hpp"
 #include "drem/estimator/finite_time.hpp"
 #include "drem/estimator/generator.hpp"
@@ -10,8 +11,10 @@
 #include "drem/regression/kreisselmeier.hpp"
 #include "drem/regression/mixing.hpp"
 #include "drem/regression/regression.hpp"
+#include "drem/signal/angle_increment.hpp"
 #include "drem/signal/discretization.hpp"
 #include "drem/signal/elementwise_lag.hpp"
+#include "drem/signal/filter_constants.hpp"
 #include "drem/signal/hold.hpp"
 #include "drem/signal/lag_chain.hpp"
 #include "drem/signal/phi_functions.hpp"

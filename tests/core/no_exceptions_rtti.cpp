@@ -15,7 +15,12 @@ int run() {
   gen.add_sinusoid(S(2));
   typename dremlib::Generator<S, 3>::Square e;
   gen.transition(S(0.1), e);
+  dremlib::DremStage<S, 4> stage{dremlib::DremSettings<S>{}};
   const Eigen::Matrix<S, 3, 1> theta(1, 2, 3);
+  {
+    const Eigen::Matrix<S, 1, 3> phi0(S(0), S(1), S(1));
+    stage.first(phi0, Eigen::Matrix<S, 1, 1>(phi0 * theta));
+  }
   S t = S(0);
   for (int k = 0; k < 20000; ++k) {
     const S h = S(1e-3);
@@ -26,12 +31,16 @@ int run() {
     grad.update(mixed.delta, mixed.z, h);
     ft.update(mixed.delta, mixed.z, h);
     chain.step(Eigen::Matrix<S, 2, 1>(phi(0), phi(1)), h);
+    stage.step(phi, Eigen::Matrix<S, 1, 1>(phi * theta), h);
   }
+  const S err_stage = (stage.theta() - theta).norm();
+  std::printf("%s: stage error %g, converged %d\n", sizeof(S) == 4 ? "float" : "double",
+              static_cast<double>(err_stage), stage.converged() ? 1 : 0);
   const S err = (ft.theta() - theta).norm();
   std::printf("%s: finite-time error %g, converged %d\n", sizeof(S) == 4 ? "float" : "double",
               static_cast<double>(err), ft.converged() ? 1 : 0);
   const S tol = sizeof(S) == 4 ? S(1e-3) : S(1e-9);
-  return (ft.converged() && err < tol) ? 0 : 1;
+  return (ft.converged() && err < tol && stage.converged() && err_stage < tol) ? 0 : 1;
 }
 
 int main() {

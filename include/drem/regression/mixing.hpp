@@ -11,7 +11,18 @@
 //     adj(M) = det(U) det(V) V diag(prod_{j != i} s_j) U^T,  det(M) = det(U) det(V) prod s_j,
 //   with the products formed from prefix and suffix products, so it stays finite and correct for
 //   singular M (rank q-1 gives the rank-one adjugate, lower rank gives zero).
+//
+// Equilibrated mixing (mix_equilibrated) is the mixing of the well-scaled M~ = D M D, N~ = D N,
+// D = diag(M_ii^{-1/2}) (unit diagonal), mapped back:
+//     Delta = det M~ = det M / prod M_ii,   Z = D adj(M~) N~ = Delta theta.
+// That is the mixing of M theta = N times the positive scalar det(D)^2, so Z = Delta theta stays
+// exact; for a Gram matrix M (normal equations, Kreisselmeier) Delta lies in [0, 1] (Hadamard's
+// inequality) and measures how far the regressors are from collinear, not their size, and the
+// cofactors are formed from O(1) numbers: in float the weakly excited unknowns are not lost to
+// the spread of the columns' scales, and det M ~ M^q cannot underflow while M is still small.
 #pragma once
+
+#include <cmath>
 
 #include <Eigen/LU>
 #include <Eigen/SVD>
@@ -304,6 +315,25 @@ auto mix(const Eigen::MatrixBase<DM>& m, const Eigen::MatrixBase<DN>& n) {
   Mixed<S, Q, MaxQ> out;
   out.delta = mix_into(m, n, out.z);
   return out;
+}
+
+/// Equilibrated mixing: mix(D M D, D N) with D = diag(M_ii^{-1/2}) (1 where M_ii is not finite
+/// and > 0), and Z mapped back by D: Delta = det M / prod M_ii, Z = Delta theta.
+template <typename DM, typename DN>
+auto mix_equilibrated(const Eigen::MatrixBase<DM>& m, const Eigen::MatrixBase<DN>& n) {
+  using S = typename DM::Scalar;
+  using Scales = Vector<S, DM::RowsAtCompileTime, DM::MaxRowsAtCompileTime>;
+  Scales d;
+  d.resize(m.rows());
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    const S mii = m(i, i);
+    d(i) = (mii > S(0) && std::isfinite(mii)) ? S(1) / std::sqrt(mii) : S(1);
+  }
+  const typename DM::PlainObject me = d.asDiagonal() * m * d.asDiagonal();
+  const Scales ne = d.cwiseProduct(n);
+  auto mixed = mix(me, ne);
+  mixed.z = d.cwiseProduct(mixed.z);
+  return mixed;
 }
 
 }  // namespace dremlib

@@ -13,9 +13,9 @@
 
 namespace {
 
+using dremlib::Extension;
 using dremlib::mechanical::Config;
 using dremlib::mechanical::Estimator;
-using dremlib::mechanical::Extension;
 using dremlib::mechanical::Sample;
 using dremlib::mechanical::SampleStatus;
 
@@ -155,7 +155,7 @@ void angle_increment_is_the_remainder() {
                           S(-3e5)};
   for (S start : {S(0), S(5.5), S(-100), S(1e5)}) {
     for (S d : diffs) {
-      dremlib::mechanical::AngleIncrement<S> inc;
+      dremlib::AngleIncrement<S> inc;
       inc.first(start);
       const S theta = start + d;
       const S want = std::remainder(theta - start, S(2) * pi);

@@ -12,11 +12,18 @@
 #include <cmath>
 
 #include "drem/common.hpp"
-#include "drem/models/mechanical/filter_constants.hpp"
-#include "drem/models/mechanical/finite_time_drem.hpp"
+#include "drem/estimator/drem_stage.hpp"
+#include "drem/signal/filter_constants.hpp"
 #include "drem/signal/hold.hpp"
 
 namespace dremlib::mechanical {
+
+// The core's names the configuration is written in, under the model's name too
+// (mechanical::DremSettings, ...), as the drem command and the Python module spell them.
+using dremlib::DremKeys;
+using dremlib::DremSettings;
+using dremlib::Extension;
+using dremlib::FilterConstants;
 
 /// The keys the mechanical configuration reports its problems under (the PMSM model prefixes
 /// them with "stage2.").

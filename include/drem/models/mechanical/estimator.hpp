@@ -8,7 +8,7 @@
 //     psi = phi eta,   eta = (j, f, tau_L)      (the order the regression fixes)
 // stacked over k >= 3 betas and multiplied by mu(t) (eq. 13), made square (normal equations, eq. 7,
 // or the Kreisselmeier accumulation), mixed (eq. 8) and estimated in finite time (eqs. 9-10, 14):
-// see finite_time_drem.hpp.
+// see estimator/drem_stage.hpp.
 //
 // Filters (signal/lag_chain.hpp, stepped in increment form into compensated states): per beta one
 // chain 1/(p+beta), 1/(p+beta)^2 on the three channels (theta, 1, T), each step the exact
@@ -20,12 +20,12 @@
 // decays; the automatic start waits 15 time constants of the slowest beta.
 //
 // The angle may arrive wrapped to [0, 2 pi) (an encoder): only its unwrapped increments are used
-// (sample_status.hpp). The angle chain is kept relative to the newest sample: after each step the
-// constant theta_k is taken out of it, its states shifted by the exact steady state of that
-// constant, (theta_k / beta, theta_k / beta^2), which leaves every output p^j/(p+beta)^2, j >= 1,
-// unchanged (the exact discretisation has the continuous fixed point). So the chain never holds
-// the absolute angle: no cancellation of large numbers in p^2/(p+beta)^2 = v - 2 beta x_1 +
-// beta^2 x_2, whatever the angle has grown to, which keeps float accurate on long runs.
+// (signal/angle_increment.hpp). The angle chain is kept relative to the newest sample: after each
+// step the constant theta_k is taken out of it, its states shifted by the exact steady state of
+// that constant, (theta_k / beta, theta_k / beta^2), which leaves every output p^j/(p+beta)^2,
+// j >= 1, unchanged (the exact discretisation has the continuous fixed point). So the chain never
+// holds the absolute angle: no cancellation of large numbers in p^2/(p+beta)^2 = v - 2 beta x_1
+// + beta^2 x_2, whatever the angle has grown to, which keeps float accurate on long runs.
 //
 // Timing: t is double (a float clock loses the step length within seconds); h = t_k - t_{k-1} with
 // the rounding of the stamps taken out (signal/step_clock.hpp), so uniform sampling computes the
@@ -41,9 +41,10 @@
 #include <limits>
 
 #include "drem/common.hpp"
+#include "drem/estimator/drem_stage.hpp"
 #include "drem/models/mechanical/config.hpp"
-#include "drem/models/mechanical/finite_time_drem.hpp"
 #include "drem/models/mechanical/sample_status.hpp"
+#include "drem/signal/angle_increment.hpp"
 #include "drem/signal/lag_chain.hpp"
 #include "drem/signal/step_clock.hpp"
 
@@ -75,8 +76,10 @@ template <Real S, int MaxBetas = 4>
 class Estimator {
  public:
   using Config = mechanical::Config<S, MaxBetas>;
-  using Rows = Matrix<S, Eigen::Dynamic, 3, MaxBetas, 3>;
-  using Column = Vector<S, Eigen::Dynamic, MaxBetas>;
+  /// Extension, mixing and the finite-time estimator of (j, f, tau_L), one row per beta.
+  using Stage = DremStage<S, MaxBetas>;
+  using Rows = typename Stage::Rows;
+  using Column = typename Stage::Column;
   using Vec3 = Vector<S, 3>;
 
   explicit Estimator(const Config& cfg = Config{}, const Keys& keys = Keys{})
@@ -85,7 +88,7 @@ class Estimator {
     k_ = cfg_.betas.size();
     const Hold th = cfg_.theta_hold;
     for (int b = 0; b < k_; ++b) chain_[b] = Chain(cfg_.betas[b], {th, th, cfg_.torque_hold});
-    drem_ = FiniteTimeDrem<S, MaxBetas>(cfg_.drem);
+    drem_ = Stage(cfg_.drem);
     start_after_ = cfg_.drem.start_time(cfg_.betas.smallest());
     phi_.setZero(k_, 3);
     psi_.setZero(k_);
@@ -158,7 +161,7 @@ class Estimator {
   const Column& psi() const { return psi_; }
   /// Seconds after the origin (first sample) at which data start to enter.
   S start_after() const { return start_after_; }
-  const FiniteTimeDrem<S, MaxBetas>& drem() const { return drem_; }
+  const Stage& drem() const { return drem_; }
 
  private:
   void start(const Sample<S>& s) {
@@ -220,7 +223,7 @@ class Estimator {
   int k_ = 0;
   using Chain = LagChain<S, 2, 3>;  // channels (theta relative to the last sample, 1, T)
   Chain chain_[MaxBetas];
-  FiniteTimeDrem<S, MaxBetas> drem_;
+  Stage drem_;
   AngleIncrement<S> angle_;
   Rows phi_;
   Column psi_;

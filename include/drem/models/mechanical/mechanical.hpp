@@ -4,6 +4,4 @@
 
 #include "drem/models/mechanical/config.hpp"
 #include "drem/models/mechanical/estimator.hpp"
-#include "drem/models/mechanical/filter_constants.hpp"
-#include "drem/models/mechanical/finite_time_drem.hpp"
 #include "drem/models/mechanical/sample_status.hpp"

@@ -1,13 +1,13 @@
-// drem/models/mechanical/sample_status.hpp: what an estimator did with a sample, and the angle
-// unwrapping shared by the mechanical and PMSM models.
+// drem/models/mechanical/sample_status.hpp: what the mechanical and PMSM estimators did with a
+// sample (the angle unwrapping they share is signal/angle_increment.hpp).
 #pragma once
 
-#include <cmath>
-#include <numbers>
-
 #include "drem/common.hpp"
+#include "drem/signal/angle_increment.hpp"
 
 namespace dremlib::mechanical {
+
+using dremlib::AngleIncrement;
 
 /// What update() did with the sample it was given.
 enum class SampleStatus {
@@ -33,27 +33,5 @@ inline const char* to_string(SampleStatus s) {
   }
   return "unknown";
 }
-
-/// Increments of the mechanical angle, unwrapped: theta may arrive wrapped to [0, 2 pi) (an
-/// encoder) or continuous; each increment is taken as remainder(theta_k - theta_{k-1}, 2 pi),
-/// which is the plain difference whenever it is below pi in magnitude (every physical sampling:
-/// pi rad per sample is 600 000 rpm at 20 kHz).
-template <Real S>
-class AngleIncrement {
- public:
-  void first(S theta) { raw_ = theta; }
-  /// theta_k - theta_{k-1}, unwrapped.
-  S next(S theta) {
-    // remainder(x, 2 pi) is x itself for |x| <= pi (its quotient rounds to 0, a tie to even):
-    // the library call only for a wrapped angle.
-    const S x = theta - raw_;
-    raw_ = theta;
-    return std::abs(x) <= std::numbers::pi_v<S> ? x
-                                                : std::remainder(x, S(2) * std::numbers::pi_v<S>);
-  }
-
- private:
-  S raw_ = S(0);
-};
 
 }  // namespace dremlib::mechanical

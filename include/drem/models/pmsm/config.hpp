@@ -4,7 +4,7 @@
 // for (from 0.05 Ohm / 20 uH to 10 Ohm / 50 mH): each stage starts once its filters have settled
 // and its gain is normalised by the running peak of |Delta| (docs/pmsm.md), so no mu or switch time
 // has to fit the motor; the regression is accumulated (Kreisselmeier) so that noise is averaged
-// and mixed equilibrated (mechanical/finite_time_drem.hpp), which keeps float as good as double.
+// and mixed equilibrated (estimator/drem_stage.hpp), which keeps float as good as double.
 // Config::paper() is the paper's own settings (mu_1 = 2000 from 0.2 s, mu_2 = 5000 from 0.4 s,
 // instantaneous normal equations, unnormalised gains 5, rho 0.9).
 #pragma once
@@ -12,16 +12,18 @@
 #include <cmath>
 
 #include "drem/common.hpp"
+#include "drem/estimator/drem_stage.hpp"
 #include "drem/models/mechanical/config.hpp"
-#include "drem/models/mechanical/filter_constants.hpp"
-#include "drem/models/mechanical/finite_time_drem.hpp"
+#include "drem/signal/filter_constants.hpp"
 #include "drem/signal/hold.hpp"
 
 namespace dremlib::pmsm {
 
-using mechanical::DremSettings;
-using mechanical::Extension;
-using mechanical::FilterConstants;
+// The core's names the configuration is written in, under the model's name too.
+using dremlib::DremKeys;
+using dremlib::DremSettings;
+using dremlib::Extension;
+using dremlib::FilterConstants;
 
 /// The torque signal stage 2 is given.
 enum class Stage2Torque {
@@ -105,7 +107,7 @@ struct Config {
     return p;
   }
 
-  static mechanical::DremKeys stage1_keys() {
+  static DremKeys stage1_keys() {
     return {"stage1.extension",
             "stage1.forgetting",
             "stage1.mu",

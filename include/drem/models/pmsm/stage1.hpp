@@ -9,7 +9,7 @@
 // with p/(p+alpha)[x] = x - alpha 1/(p+alpha)[x] (no numeric derivative). The k alphas are stacked
 // (2k x 3, eq. 6), multiplied by mu_1(t), every entry filtered by a/(p+a) (the paper's extra
 // 50/(p+50)), then extension, mixing and the finite-time estimator (eqs. 7-10,
-// mechanical/finite_time_drem.hpp).
+// estimator/drem_stage.hpp).
 //
 // Holds: u zero-order (the inverter; the voltage reported at t_k is the one applied over
 // [t_k, t_{k+1}), so the step from t_{k-1} to t_k integrates u_{k-1}); i and C(theta)
@@ -28,7 +28,7 @@
 
 #include "drem/assert.hpp"
 #include "drem/common.hpp"
-#include "drem/models/mechanical/finite_time_drem.hpp"
+#include "drem/estimator/drem_stage.hpp"
 #include "drem/models/pmsm/config.hpp"
 #include "drem/signal/elementwise_lag.hpp"
 #include "drem/signal/lag_chain.hpp"
@@ -43,6 +43,8 @@ class Stage1 {
   using Two = Vector<S, 2>;
   using Vec3 = Vector<S, 3>;
   using Stack = Matrix<S, Eigen::Dynamic, 4, MaxRows, 4>;  // [Phi | Psi]
+  /// Extension, mixing and the finite-time estimator of eta_1, two rows per alpha.
+  using Stage = DremStage<S, MaxRows>;
   // 1/(p+alpha) of (i_alpha, i_beta, cos, sin, u_alpha, u_beta): one chain per alpha, one
   // exponential for all six channels, each with its own hold.
   using Lag = LagChain<S, 1, 6>;
@@ -51,12 +53,12 @@ class Stage1 {
   /// A configuration that the model's Config::validate() accepts (checked by DREM_ASSERT).
   explicit Stage1(const Config& cfg) : cfg_(cfg), k_(cfg.alphas.size()) {
     DREM_ASSERT(cfg.alphas.validate("alphas", 2).ok() && std::isfinite(cfg.post_filter) &&
-                cfg.post_filter >= S(0) && cfg.drem.validate({}).ok());
+                cfg.post_filter >= S(0) && cfg.drem.validate().ok());
     const Hold ih = cfg_.current_hold, ch = cfg_.angle_hold, vh = cfg_.voltage_hold;
     for (int a = 0; a < k_; ++a) lag_[a] = Lag(cfg_.alphas[a], {ih, ih, ch, ch, vh, vh});
     const S pf = cfg_.post_filter;
     post_ = ElementwiseLag<S, Eigen::Dynamic, 4, MaxRows, 4>(pf, pf, Hold::first_order, 2 * k_, 4);
-    drem_ = mechanical::FiniteTimeDrem<S, MaxRows>(cfg_.drem);
+    drem_ = Stage(cfg_.drem);
     slowest_ = cfg_.alphas.smallest();
     if (pf > S(0) && pf < slowest_) slowest_ = pf;
     start_after_ = cfg_.drem.start_time(slowest_);
@@ -88,7 +90,7 @@ class Stage1 {
   }
 
   const Vec3& theta() const { return drem_.theta(); }
-  const mechanical::FiniteTimeDrem<S, MaxRows>& drem() const { return drem_; }
+  const Stage& drem() const { return drem_; }
   /// The stacked (post-filtered) regression of the newest sample: psi = phi eta_1 (views of the
   /// stack, 2k x 3 and 2k x 1).
   auto phi() const { return regression().template leftCols<3>(); }
@@ -125,7 +127,7 @@ class Stage1 {
   int k_ = 0;
   Lag lag_[MaxAlphas];
   ElementwiseLag<S, Eigen::Dynamic, 4, MaxRows, 4> post_;
-  mechanical::FiniteTimeDrem<S, MaxRows> drem_;
+  Stage drem_;
   Stack stack_;
   S slowest_ = S(0);
   S start_after_ = S(0);
