@@ -11,6 +11,7 @@
 #include "drem/regression/kreisselmeier.hpp"
 #include "drem/regression/mixing.hpp"
 #include "drem/regression/regression.hpp"
+#include "drem/regression/square_root_kreisselmeier.hpp"
 #include "drem/signal/angle_increment.hpp"
 #include "drem/signal/discretization.hpp"
 #include "drem/signal/elementwise_lag.hpp"

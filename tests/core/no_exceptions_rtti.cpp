@@ -15,6 +15,8 @@ int run() {
   gen.add_sinusoid(S(2));
   typename dremlib::Generator<S, 3>::Square e;
   gen.transition(S(0.1), e);
+  const auto constants = dremlib::Generator<S, 3>::constant(3);
+  dremlib::SquareRootKreisselmeier<S, 3> root(3, S(0));
   dremlib::DremStage<S, 4> stage{dremlib::DremSettings<S>{}};
   const Eigen::Matrix<S, 3, 1> theta(1, 2, 3);
   {
@@ -31,16 +33,22 @@ int run() {
     grad.update(mixed.delta, mixed.z, h);
     ft.update(mixed.delta, mixed.z, h);
     chain.step(Eigen::Matrix<S, 2, 1>(phi(0), phi(1)), h);
+    root.step(constants, phi, Eigen::Matrix<S, 1, 1>(phi * theta), h);
     stage.step(phi, Eigen::Matrix<S, 1, 1>(phi * theta), h);
   }
+  const auto accumulated = dremlib::mix(root.r(), root.zeta());
+  const S err_root = (accumulated.z / accumulated.delta - theta).norm();
   const S err_stage = (stage.theta() - theta).norm();
-  std::printf("%s: stage error %g, converged %d\n", sizeof(S) == 4 ? "float" : "double",
+  std::printf("%s: square-root Kreisselmeier error %g, stage error %g, converged %d\n",
+              sizeof(S) == 4 ? "float" : "double", static_cast<double>(err_root),
               static_cast<double>(err_stage), stage.converged() ? 1 : 0);
   const S err = (ft.theta() - theta).norm();
   std::printf("%s: finite-time error %g, converged %d\n", sizeof(S) == 4 ? "float" : "double",
               static_cast<double>(err), ft.converged() ? 1 : 0);
   const S tol = sizeof(S) == 4 ? S(1e-3) : S(1e-9);
-  return (ft.converged() && err < tol && stage.converged() && err_stage < tol) ? 0 : 1;
+  return (ft.converged() && err < tol && err_root < tol && stage.converged() && err_stage < tol)
+             ? 0
+             : 1;
 }
 
 int main() {

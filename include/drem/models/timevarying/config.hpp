@@ -111,8 +111,9 @@ enum class Normalization { energy, peak };
 ///   Each term is an exact equation in theta(t_k), because theta(t_j) = exp(G (t_j - t_k))
 ///   theta(t_k); so M_k theta(t_k) = N_k holds exactly at every sample, and Z / Delta is the
 ///   least-squares solution over all samples so far (forgotten at rate alpha). The estimator
-///   keeps it in square-root form, R theta(t_k) = zeta with R^T R = M_k (estimator.hpp), so that
-///   float carries cond(R), not cond(M) = cond(R)^2.
+///   keeps it in square-root form, R theta(t_k) = zeta with R^T R = M_k
+///   (regression/square_root_kreisselmeier.hpp), so that float carries cond(R), not cond(M) =
+///   cond(R)^2.
 enum class Extension { none, kreisselmeier };
 
 /// The estimator's settings: the [estimator] table of the drem command.

@@ -10,7 +10,7 @@
 //   2. extension (config.hpp, Extension): none (the paper: Phi itself when r = u, else the normal
 //      equations Phi^T Phi, Phi^T Y), or Kreisselmeier along the generator (all samples'
 //      equations carried by exp(-G h), kept in square-root form R theta(t_k) = zeta, exact at
-//      every sample);
+//      every sample: regression/square_root_kreisselmeier.hpp);
 //   3. mixing (the paper's eq. (8) and Remark 1): Delta = det(M), Z = adj(M) N by
 //      closed-form cofactors (Cramer's rule, u <= 4; an SVD adjugate beyond);
 //   4. the finite-time estimator with the generator (the paper's Statement 2 in the xi-form,
@@ -43,6 +43,7 @@
 #include "drem/models/timevarying/filter_bank.hpp"
 #include "drem/regression/mixing.hpp"
 #include "drem/regression/regression.hpp"
+#include "drem/regression/square_root_kreisselmeier.hpp"
 #include "drem/signal/step_clock.hpp"
 
 namespace dremlib::timevarying {
@@ -83,11 +84,14 @@ class Estimator {
   static constexpr int Dyn = Eigen::Dynamic;
   using Bank = FilterBank<S>;
   using Core = FiniteTime<S, Dyn, max_unknowns>;
+  using Accumulation = SquareRootKreisselmeier<S, Dyn, max_unknowns>;
   using Square = Matrix<S, Dyn, Dyn, max_unknowns, max_unknowns>;
   using Vec = Vector<S, Dyn, max_unknowns>;
   static_assert(std::is_same_v<typename Bank::Stack, Square> &&
-                    std::is_same_v<typename Bank::Rows, Vec>,
-                "m() and n() return the bank's stack itself when it is square");
+                    std::is_same_v<typename Bank::Rows, Vec> &&
+                    std::is_same_v<typename Accumulation::Square, Square> &&
+                    std::is_same_v<typename Accumulation::Vec, Vec>,
+                "m() and n() return the bank's stack or the extension's R, zeta themselves");
 
   explicit Estimator(const Config<S>& cfg) : cfg_(cfg), problems_(cfg.validate()) {
     if (!problems_.ok()) return;
@@ -105,12 +109,10 @@ class Estimator {
     energy_ = e.normalized && e.normalization == Normalization::energy;
     extend_ = e.extension == Extension::kreisselmeier;
     square_ = !extend_ && bank_.rows() == u_;
+    if (extend_) accumulation_ = Accumulation(u_, e.forgetting);
     m_.setZero(u_, u_);
     n_.setZero(u_);
     z_.setZero(u_);
-    f_.setIdentity(u_, u_);
-    tmp_.setZero(u_, u_);
-    row_.setZero(u_);
     est_.theta.setZero(q_);
     est_.parameters = cfg_.parameters;
     for (int k = 0; k < cfg_.parameters; ++k) {
@@ -126,6 +128,7 @@ class Estimator {
     clock_.reset();
     if (!problems_.ok()) return;
     core_.reset();
+    accumulation_.reset();
     m_.setZero();
     n_.setZero();
     z_.setZero();
@@ -154,12 +157,11 @@ class Estimator {
     S delta;
     if (square_) {  // the stack itself (Phi is u x u): mixed where it is, no copy
       delta = mix_into(bank_.phi(), bank_.y(), z_);
+    } else if (extend_) {
+      accumulation_.step(gen_, bank_.phi(), bank_.y(), h);
+      delta = mix_into(accumulation_.r(), accumulation_.zeta(), z_);
     } else {
-      if (extend_) {
-        extend(h);
-      } else {
-        normal_equations_into(bank_.phi(), bank_.y(), m_, n_);
-      }
+      normal_equations_into(bank_.phi(), bank_.y(), m_, n_);
       delta = mix_into(m_, n_, z_);
     }
     const S raw_delta = delta;
@@ -182,8 +184,8 @@ class Estimator {
   /// The filters and the last stacked regression Y = Phi theta (diagnostics).
   const Bank& filters() const { return bank_; }
   /// The last square regression M theta = N that was mixed (R theta = zeta when extended).
-  const Square& m() const { return square_ ? bank_.phi() : m_; }
-  const Vec& n() const { return square_ ? bank_.y() : n_; }
+  const Square& m() const { return square_ ? bank_.phi() : extend_ ? accumulation_.r() : m_; }
+  const Vec& n() const { return square_ ? bank_.y() : extend_ ? accumulation_.zeta() : n_; }
   const Core& finite_time() const { return core_; }
 
  private:
@@ -202,59 +204,6 @@ class Estimator {
     est_.w = core_.max_w();
     est_.delta = delta;
     est_.converged = core_.converged();
-  }
-
-  // Kreisselmeier extension along the generator (config.hpp, Extension), in square-root form:
-  // R (upper triangular) and zeta with R^T R = M, R^T zeta = N, so R theta(t_k) = zeta holds
-  // exactly and cond(R) is that of the stacked equations, not its square (which float cannot
-  // carry). Per step: R theta(t_(k-1)) = zeta and theta(t_(k-1)) = F theta(t_k), F = exp(-G h),
-  // give (R F) theta(t_k) = zeta; R F is brought back to triangular form by Givens rotations
-  // (applied to zeta alike), R and zeta are scaled by e^(-alpha h / 2), and the sample's rows
-  // sqrt(h) (Phi_i, Y_i) are folded in by Givens rotations (the QR update of least squares).
-  void extend(S h) {
-    if (h != f_h_) {
-      f_h_ = h;
-      gen_.transition(-h, f_);
-    }
-    if (!gen_.is_constant()) {
-      tmp_.noalias() = m_ * f_;
-      m_ = tmp_;
-      for (int j = 0; j + 1 < u_; ++j) {
-        for (int i = j + 1; i < u_; ++i) {
-          if (m_(i, j) != S(0)) rotate(m_.row(j), n_(j), m_.row(i), n_(i), j);
-        }
-      }
-    }
-    if (cfg_.estimator.forgetting > S(0)) {
-      const S c = std::exp(S(-0.5) * cfg_.estimator.forgetting * h);
-      m_ *= c;
-      n_ *= c;
-    }
-    const S root_h = std::sqrt(h);
-    for (int i = 0; i < bank_.rows(); ++i) {
-      row_ = root_h * bank_.phi().row(i).transpose();
-      S rhs = root_h * bank_.y()(i);
-      for (int j = 0; j < u_; ++j) {
-        if (row_(j) != S(0)) rotate(m_.row(j), n_(j), row_.transpose(), rhs, j);
-      }
-    }
-  }
-
-  // The Givens rotation of rows (a, alpha) and (b, beta) that zeroes b(j), from column j on.
-  template <typename RowA, typename RowB>
-  void rotate(RowA&& a, S& alpha, RowB&& b, S& beta, int j) {
-    const S r = std::hypot(a(j), b(j));
-    if (r == S(0)) return;
-    const S c = a(j) / r, s = b(j) / r;
-    for (int k = j; k < u_; ++k) {
-      const S x = a(k), y = b(k);
-      a(k) = c * x + s * y;
-      b(k) = c * y - s * x;
-    }
-    const S x = alpha;
-    alpha = c * x + s * beta;
-    beta = c * beta - s * x;
-    b(j) = S(0);
   }
 
   // Energy normalisation: (Delta, Z) <- (Delta, Z) / sqrt(E), E = sum of Delta_j^2 h_j up to
@@ -284,10 +233,10 @@ class Estimator {
   Generator<S, Dyn, max_unknowns> gen_;
   Core core_;
   bool energy_ = false, extend_ = false;
-  bool square_ = false;  // no extension and as many banks as unknowns: M = Phi, N = Y
-  Square m_, f_, tmp_;   // m_, n_: the square regression mixed (R, zeta when extended)
-  Vec n_, z_, row_;
-  S f_h_ = S(-1);
+  bool square_ = false;        // no extension and as many banks as unknowns: M = Phi, N = Y
+  Accumulation accumulation_;  // the Kreisselmeier extension (extend_)
+  Square m_;                   // m_, n_: the normal equations mixed (neither square_ nor extend_)
+  Vec n_, z_;
   S energy_scale_ = S(0), energy_sum_ = S(0);
   Estimate<S> est_;
   S t_ = S(0);
