@@ -15,6 +15,7 @@
 #include "drem/signal/angle_increment.hpp"
 #include "drem/signal/discretization.hpp"
 #include "drem/signal/elementwise_lag.hpp"
+#include "drem/signal/fast_math.hpp"
 #include "drem/signal/filter_constants.hpp"
 #include "drem/signal/hold.hpp"
 #include "drem/signal/lag_chain.hpp"

@@ -9,6 +9,7 @@ drem_add_test(drem_core_tests
   test_properties.cpp
   test_step_clock.cpp
   test_lag_chain_holds.cpp
+  test_fast_math.cpp
   test_assert.cpp
   test_no_allocation.cpp)
 

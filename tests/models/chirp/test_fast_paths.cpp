@@ -5,12 +5,11 @@
 //    against long double;
 //  - the quadrature (Gauss-Radau in v = tau - tau_{k-1}, reciprocal spans) exact on polynomials
 //    in tau at an integer n;
-//  - the packed extension: Psi exactly symmetric;
-//  - detail::atan2 against std::atan2.
+//  - the packed extension: Psi exactly symmetric
+// (the phase's fast atan2 is tested with the core, tests/core/test_fast_math.cpp).
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <limits>
 #include <random>
 #include <vector>
 
@@ -117,50 +116,6 @@ TEST(ChirpFastPaths, the_packed_extension_gives_an_exactly_symmetric_psi) {
     }
     EXPECT_TRUE(est.estimate().settled);
   }
-}
-
-template <typename S>
-void atan2_matches_std() {
-  std::mt19937_64 rng(7);
-  std::uniform_real_distribution<double> mant(-1.0, 1.0);
-  std::uniform_int_distribution<int> expo(-60, 60);
-  const S eps = std::numeric_limits<S>::epsilon();
-  double worst = 0;
-  for (int k = 0; k < 200000; ++k) {
-    const S y = S(std::ldexp(mant(rng), k % 3 == 0 ? expo(rng) : 0));
-    const S x = S(std::ldexp(mant(rng), k % 5 == 0 ? expo(rng) : 0));
-    const S ref = std::atan2(y, x);
-    const S got = dremlib::chirp::detail::atan2(y, x);
-    // an ulp of the result, or of pi/4 where the reduction adds pi/4, pi/2 or pi
-    const double scale = std::max(std::abs(double(ref)), 0.785) * double(eps);
-    worst = std::max(worst, std::abs(double(got) - double(ref)) / scale);
-    ASSERT_EQ(std::signbit(got), std::signbit(ref)) << y << " " << x;
-  }
-  EXPECT_LE(worst, 2.0);
-  // small angles keep their relative accuracy
-  for (S y : {S(1e-30), S(-3e-20), S(2e-10), S(1e-3)}) {
-    const S ref = std::atan2(y, S(1.5)), got = dremlib::chirp::detail::atan2(y, S(1.5));
-    EXPECT_LE(std::abs(double(got - ref)), 2 * double(eps) * std::abs(double(ref)));
-  }
-  // the edge cases go to std::atan2
-  const S inf = std::numeric_limits<S>::infinity(), nan = std::numeric_limits<S>::quiet_NaN();
-  const S big = std::numeric_limits<S>::max();
-  for (S y : {S(0), S(-0.0), S(1), S(-1), inf, -inf, big, -big}) {
-    for (S x : {S(0), S(-0.0), S(1), S(-1), inf, -inf, big, -big}) {
-      const S ref = std::atan2(y, x), got = dremlib::chirp::detail::atan2(y, x);
-      EXPECT_LE(std::abs(double(got) - double(ref)), 2 * double(eps)) << y << " " << x;
-      EXPECT_EQ(std::signbit(got), std::signbit(ref)) << y << " " << x;
-    }
-  }
-  EXPECT_TRUE(std::isnan(dremlib::chirp::detail::atan2(nan, S(1))));
-  EXPECT_TRUE(std::isnan(dremlib::chirp::detail::atan2(S(1), nan)));
-}
-
-TEST(ChirpFastPaths, atan2_matches_std_double) {
-  atan2_matches_std<double>();
-}
-TEST(ChirpFastPaths, atan2_matches_std_float) {
-  atan2_matches_std<float>();
 }
 
 }  // namespace
