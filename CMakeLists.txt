@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(drem VERSION 0.1.0 LANGUAGES CXX
+project(drem VERSION 0.2.0 LANGUAGES CXX
   DESCRIPTION "Finite-time online parameter estimation by Dynamic Regressor Extension and Mixing")
 
 set(CMAKE_CXX_STANDARD 20)

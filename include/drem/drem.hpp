@@ -1,7 +1,9 @@
 // drem/drem.hpp: the whole header-only core of drem.
 #pragma once
 
+#include "drem/assert.hpp"
 #include "drem/common.hpp"
+#include "drem/estimator/drem_stage.hpp"
 #include "drem/estimator/exact_step.hpp"
 #include "drem/estimator/finite_time.hpp"
 #include "drem/estimator/generator.hpp"
@@ -9,8 +11,12 @@
 #include "drem/regression/kreisselmeier.hpp"
 #include "drem/regression/mixing.hpp"
 #include "drem/regression/regression.hpp"
+#include "drem/regression/square_root_kreisselmeier.hpp"
+#include "drem/signal/angle_increment.hpp"
 #include "drem/signal/discretization.hpp"
 #include "drem/signal/elementwise_lag.hpp"
+#include "drem/signal/fast_math.hpp"
+#include "drem/signal/filter_constants.hpp"
 #include "drem/signal/hold.hpp"
 #include "drem/signal/lag_chain.hpp"
 #include "drem/signal/phi_functions.hpp"

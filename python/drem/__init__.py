@@ -19,6 +19,6 @@ if hasattr(_drem, "timevarying"):  # bound when the CLI's adapter and muparser w
     from . import timevarying
 from . import plot
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
 __all__ = (["chirp", "batch", "plot"] + (["pmsm"] if hasattr(_drem, "pmsm") else [])
            + (["timevarying"] if hasattr(_drem, "timevarying") else []))
