@@ -240,30 +240,44 @@ struct Mixed {
 
 namespace detail {
 
+/// Delta and Z = adj(M) N for q > 4: one SVD gives both.
+template <typename DM, typename DN, typename DZ>
+typename DM::Scalar mix_by_svd(const Eigen::MatrixBase<DM>& m, const Eigen::MatrixBase<DN>& n,
+                               Eigen::MatrixBase<DZ>& z) {
+  typename DM::PlainObject adj(m.rows(), m.cols());
+  const typename DM::Scalar delta = svd_adjugate(m, &adj);
+  z.derived().noalias() = adj * n;
+  return delta;
+}
+
+/// Delta and Z = adj(M) N for q <= 4 by the closed forms, Delta from the first column's Laplace
+/// expansion over the adjugate's first row.
+template <typename DM, typename DN, typename DZ>
+typename DM::Scalar mix_by_cofactors(const Eigen::MatrixBase<DM>& m, const Eigen::MatrixBase<DN>& n,
+                                     Eigen::MatrixBase<DZ>& z) {
+  const typename DM::PlainObject adj = adjugate(m);
+  z.derived().noalias() = adj * n;
+  switch (m.rows()) {
+    case 0:
+      return typename DM::Scalar(1);
+    case 1:
+      return m(0, 0);
+    default:
+      return adj.row(0).dot(m.col(0));
+  }
+}
+
 /// Delta and Z = adj(M) N for one size, by the closed forms for q <= 4 (the SVD beyond).
 template <typename DM, typename DN, typename DZ>
 typename DM::Scalar mix_same_size(const Eigen::MatrixBase<DM>& m, const Eigen::MatrixBase<DN>& n,
                                   Eigen::MatrixBase<DZ>& z) {
-  const typename DM::PlainObject adj = adjugate(m);
-  z.derived().noalias() = adj * n;
   constexpr int Q = DM::RowsAtCompileTime;
-  if constexpr (Q == 1) {
-    return m(0, 0);
-  } else if constexpr (Q >= 2 && Q <= 4) {
-    return adj.row(0).dot(m.col(0));  // first column's Laplace expansion
-  } else if constexpr (Q != Eigen::Dynamic) {
-    return determinant(m);
+  if constexpr (Q == Eigen::Dynamic) {
+    return m.rows() > 4 ? mix_by_svd(m, n, z) : mix_by_cofactors(m, n, z);
+  } else if constexpr (Q > 4) {
+    return mix_by_svd(m, n, z);
   } else {
-    switch (m.rows()) {
-      case 1:
-        return m(0, 0);
-      case 2:
-      case 3:
-      case 4:
-        return adj.row(0).dot(m.col(0));
-      default:
-        return determinant(m);
-    }
+    return mix_by_cofactors(m, n, z);
   }
 }
 
