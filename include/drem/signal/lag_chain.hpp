@@ -96,6 +96,24 @@ class LagChain {
     }
   }
 
+  /// Adds a step of height c to channel ch's input that began tau >= 0 ago (at the current sample
+  /// or before): the input and every state gain the step's exact response,
+  ///     x_i(tau) = c / l^i (1 - e^{-l tau} sum_{m<i} (l tau)^m / m!),
+  /// so that a switch found only after it happened (a direction of motion detected late) enters
+  /// the filters at the instant it took place. For a zero-order-held channel.
+  void add_step(int ch, S c, S tau) {
+    v_(ch) += c;
+    const S lt = l_ * tau;
+    const S e = std::exp(-lt);
+    S term = S(1), sum = S(0), scale = c;
+    for (int r = 0; r < K; ++r) {
+      sum += term;  // sum_{m<=r} (l tau)^m / m!
+      term *= lt / S(r + 1);
+      scale /= l_;
+      x_.add_at(r, ch, scale * (S(1) - e * sum));
+    }
+  }
+
   /// p^j/(p+l)^k of the input at the current sample, 0 <= j <= k <= K.
   Signal output(int j, int k) const {
     Signal y = Signal::Zero();

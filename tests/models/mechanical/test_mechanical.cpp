@@ -58,7 +58,8 @@ Result run(const Config<S>& cfg, double rate, double t_end, double offset = 0.0,
     if (wrap) th = th - kTwoPi * std::floor(th / kTwoPi);
     const auto& e = est.update({t, S(th), S(m.torque(t))});
     if (e.active) {
-      const double res = (est.psi() - est.phi() * eta).norm() / est.psi().norm();
+      const auto& v = *est.template as<dremlib::mechanical::Friction::viscous>();
+      const double res = (v.psi() - v.phi() * eta).norm() / v.psi().norm();
       r.max_residual = std::max(r.max_residual, res);
     }
     r.j = double(e.j);
@@ -212,7 +213,7 @@ TEST(Mechanical, equilibrated_mixing_is_the_plain_mixing_times_a_positive_scalar
     const double t = k / 20e3;
     const auto& e = est.update({t, m.theta(t), m.torque(t)});
     if (!e.active || k % 100 != 0) continue;
-    const auto& d = est.drem();
+    const auto& d = est.as<dremlib::mechanical::Friction::viscous>()->drem();
     const auto plain = dremlib::mix(d.m(), d.n());
     const double prod = d.m()(0, 0) * d.m()(1, 1) * d.m()(2, 2);
     // Delta = det M / prod M_ii, and Z / Delta unchanged.

@@ -31,18 +31,32 @@
 // the rounding of the stamps taken out (signal/step_clock.hpp), so uniform sampling computes the
 // filters' exponentials a handful of times per run instead of at every sample.
 //
+// Coulomb and asymmetric friction (config.hpp) add the channels sign(theta') (held piecewise
+// constant, switched at each reversal's estimated instant: direction.hpp, LagChain::add_step) and,
+// for the asymmetric model, the positive part of the motion. Near a reversal and while the axis
+// stands, samples get zero weight (Config::reversal_guard); Estimate::guarded counts them.
+//
+// FrictionEstimator<S, MaxBetas, F> is the estimator of one friction model; Estimator<S, MaxBetas>
+// holds the one that Config::friction names (the memory of the largest).
+//
 // Sample {t, theta, torque}; a sample with a non-finite value or a t not after the previous one is
 // rejected (reported in Estimate::status, counted in Estimate::rejected) and the state is kept.
 // All memory is taken at construction; update() allocates nothing and throws nothing.
 #pragma once
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <variant>
+
+#include <Eigen/Cholesky>
 
 #include "drem/common.hpp"
 #include "drem/estimator/drem_stage.hpp"
 #include "drem/models/mechanical/config.hpp"
+#include "drem/models/mechanical/direction.hpp"
 #include "drem/models/mechanical/sample_status.hpp"
 #include "drem/signal/angle_increment.hpp"
 #include "drem/signal/lag_chain.hpp"
@@ -61,7 +75,10 @@ template <Real S>
 struct Estimate {
   double t = 0.0;
   S j = S(0);           ///< inertia [kg m^2]
-  S f = S(0);           ///< viscous friction [N m s]
+  S f = S(0);           ///< viscous friction [N m s] (asymmetric: the mean of f_pos and f_neg)
+  S f_pos = S(0);       ///< viscous friction while theta' > 0 (f unless asymmetric)
+  S f_neg = S(0);       ///< viscous friction while theta' < 0 (f unless asymmetric)
+  S f_c = S(0);         ///< Coulomb friction [N m] (0 for the viscous model)
   S tau_L = S(0);       ///< load torque [N m]
   S w = S(1);           ///< the largest w_i of the finite-time estimator (1 before any excitation)
   S delta = S(0);       ///< Delta = det M of the newest sample
@@ -70,27 +87,50 @@ struct Estimate {
   SampleStatus status = SampleStatus::first;
   long rejected = 0;  ///< samples rejected so far
   long skipped = 0;   ///< estimator steps refused for a non-finite Delta or Z (overflow)
+  int direction = 0;  ///< detected direction of motion, -1, 0 (not moved yet) or +1 (not viscous)
+  bool guarded = false;      ///< this sample had zero weight (near a reversal or standing)
+  long reversals = 0;        ///< reversals detected so far
+  long guarded_samples = 0;  ///< samples of the active phase given zero weight so far
 };
 
-template <Real S, int MaxBetas = 4>
-class Estimator {
+/// Whether the data determine each parameter, in the model's order (first parameter_count()).
+using Identified = std::array<bool, 5>;
+
+/// The estimator of one friction model.
+template <Real S, int MaxBetas, Friction F>
+class FrictionEstimator {
  public:
+  static constexpr int Q = parameter_count(F);
+  static constexpr int channels = F == Friction::viscous ? 3 : F == Friction::coulomb ? 4 : 5;
   using Config = mechanical::Config<S, MaxBetas>;
-  /// Extension, mixing and the finite-time estimator of (j, f, tau_L), one row per beta.
-  using Stage = DremStage<S, MaxBetas>;
+  /// Extension, mixing and the finite-time estimator of the Q unknowns, one row per beta.
+  using Stage = DremStage<S, MaxBetas, Q>;
   using Rows = typename Stage::Rows;
   using Column = typename Stage::Column;
-  using Vec3 = Vector<S, 3>;
+  using Theta = typename Stage::Theta;
 
-  explicit Estimator(const Config& cfg = Config{}, const Keys& keys = Keys{})
+  /// Variance inflation above which a parameter counts as not identified: diag((D M D)^-1) with
+  /// D = diag(M_ii^-1/2) is 1 for orthogonal regressors and 1 / (1 - R_i^2) in general, R_i the
+  /// multiple correlation of regressor i with the others (1e6: R_i^2 > 1 - 1e-6).
+  static constexpr double max_inflation = 1e6;
+
+  explicit FrictionEstimator(const Config& cfg = Config{}, const Keys& keys = Keys{})
       : cfg_(cfg), problems_(cfg.validate(keys)) {
     if (!problems_.ok()) return;
     k_ = cfg_.betas.size();
     const Hold th = cfg_.theta_hold;
-    for (int b = 0; b < k_; ++b) chain_[b] = Chain(cfg_.betas[b], {th, th, cfg_.torque_hold});
-    drem_ = Stage(cfg_.drem);
+    typename Chain::Holds holds{};
+    holds.fill(th);
+    holds[2] = cfg_.torque_hold;
+    if constexpr (F != Friction::viscous) holds[sign_ch] = Hold::zero_order;
+    for (int b = 0; b < k_; ++b) chain_[b] = Chain(cfg_.betas[b], holds);
+    drem_ = Stage(stage_settings());
     start_after_ = cfg_.drem.start_time(cfg_.betas.smallest());
-    phi_.setZero(k_, 3);
+    guard_time_ = double(cfg_.reversal_guard / cfg_.betas.smallest());
+    S fastest = cfg_.betas[0];
+    for (int b = 1; b < k_; ++b) fastest = std::max(fastest, cfg_.betas[b]);
+    direction_ = Direction<S>(cfg_.direction_hysteresis, double(S(1) / fastest));
+    phi_.setZero(k_, Q);
     psi_.setZero(k_);
     reset();
   }
@@ -100,6 +140,8 @@ class Estimator {
     started_ = false;
     deferred_ = false;
     origin_ = 0.0;
+    guard_until_ = -std::numeric_limits<double>::infinity();
+    seen_pos_ = seen_neg_ = false;
     clock_.reset();
     est_ = Estimate<S>{};
     if (!problems_.ok()) {
@@ -107,9 +149,7 @@ class Estimator {
       return;
     }
     drem_.reset();
-    est_.j = cfg_.drem.theta0(0);
-    est_.f = cfg_.drem.theta0(1);
-    est_.tau_L = cfg_.drem.theta0(2);
+    publish_theta(drem_.theta());
   }
 
   /// Keeps data out of the estimator until set_origin() (the PMSM model waits for its flux).
@@ -141,10 +181,15 @@ class Estimator {
     const S h = h_given > S(0) ? h_given : clock_.step(t_prev_, s.t);
 
     // The chain is relative to theta_{k-1}: its input goes from 0 to the increment.
-    const S d = angle_.next(s.theta);
-    const typename Chain::Signal v(d, S(1), s.torque);
-    for (int b = 0; b < k_; ++b) chain_[b].step(v, h);
-    rereference(d);
+    const S d = cfg_.theta_wrapped ? angle_.next(s.theta) : s.theta - raw_prev_;
+    raw_prev_ = s.theta;
+    if constexpr (F == Friction::viscous) {
+      const typename Chain::Signal v(d, S(1), s.torque);
+      for (int b = 0; b < k_; ++b) chain_[b].step(v, h);
+      rereference(d);
+    } else {
+      step_with_friction(s, d, h);
+    }
     t_prev_ = s.t;
     form_rows(s.t);
     drem_.step(phi_, psi_, h);
@@ -163,20 +208,111 @@ class Estimator {
   S start_after() const { return start_after_; }
   const Stage& drem() const { return drem_; }
 
+  /// Which parameters the data so far determine: each needs its regressor not collinear with the
+  /// others in the extension's M (variance inflation below max_inflation), and motion of the kind
+  /// that shows it: any motion for j and f, both directions for f_c and tau_L (one way only, only
+  /// f_c sign + tau_L is seen), each direction for f_pos and f_neg.
+  Identified identified() const {
+    Identified id{};
+    if (!problems_.ok()) return id;
+    const auto& m = drem_.m();
+    Matrix<double, Q, Q> c = m.template cast<double>();
+    Vector<double, Q> d;
+    for (int i = 0; i < Q; ++i) d(i) = c(i, i) > 0.0 ? 1.0 / std::sqrt(c(i, i)) : 0.0;
+    c = d.asDiagonal() * c * d.asDiagonal();
+    const Eigen::LDLT<Matrix<double, Q, Q>> ldlt(c);
+    const Matrix<double, Q, Q> inv = ldlt.solve(Matrix<double, Q, Q>::Identity());
+    const bool moved = seen_pos_ || seen_neg_ || F == Friction::viscous;
+    const bool both = seen_pos_ && seen_neg_;
+    for (int i = 0; i < Q; ++i) {
+      const double vif = inv(i, i);
+      bool ok = d(i) > 0.0 && std::isfinite(vif) && vif > 0.0 && vif < max_inflation && moved;
+      if constexpr (F != Friction::viscous) {
+        if (i == Q - 2 || i == Q - 1) ok = ok && both;  // f_c, tau_L
+      }
+      if constexpr (F == Friction::asymmetric) {
+        if (i == 1) ok = ok && seen_pos_;
+        if (i == 2) ok = ok && seen_neg_;
+      }
+      id[std::size_t(i)] = ok;
+    }
+    return id;
+  }
+
  private:
+  static constexpr int sign_ch = 3;        // sign(theta'), zero-order hold
+  static constexpr int pos_ch = 4;         // the positive part of the motion (asymmetric)
+  using Chain = LagChain<S, 2, channels>;  // (theta relative to the last sample, 1, T[, sign, +])
+
+  DremSettings<S, Q> stage_settings() const {
+    const auto& d = cfg_.drem;
+    DremSettings<S, Q> s;
+    s.mu = d.mu;
+    s.start = d.start;
+    s.settle_time_constants = d.settle_time_constants;
+    s.extension = d.extension;
+    s.forgetting = d.forgetting;
+    s.equilibrated = d.equilibrated;
+    s.gamma = d.gamma;
+    s.rho = d.rho;
+    s.scaling = d.scaling;
+    // prior (j, f, tau_L): f for each viscous coefficient, 0 for f_c.
+    s.theta0.setZero();
+    s.theta0(0) = d.theta0(0);
+    for (int i = 1; i < Q - 1; ++i) s.theta0(i) = d.theta0(1);
+    if constexpr (F != Friction::viscous) s.theta0(Q - 2) = S(0);
+    s.theta0(Q - 1) = d.theta0(2);
+    return s;
+  }
+
   void start(const Sample<S>& s) {
     started_ = true;
     t_prev_ = s.t;
+    raw_prev_ = s.theta;
     if (!deferred_) origin_ = s.t;
     angle_.first(s.theta);
+    direction_.reset(s.t);
     for (int b = 0; b < k_; ++b) {
       // At rest before the first sample: theta constant (relative to itself 0, steady state 0),
-      // no torque, and the step 1(t) starting now.
-      chain_[b].reset(typename Chain::Signal(S(0), S(1), s.torque));
+      // no torque, no motion, and the step 1(t) starting now.
+      typename Chain::Signal v = Chain::Signal::Zero();
+      v(1) = S(1);
+      v(2) = s.torque;
+      chain_[b].reset(v);
     }
     form_rows(s.t);
     drem_.first(phi_, psi_);
     publish(s.t, SampleStatus::first);
+  }
+
+  // The friction models' step: the direction first (its change enters the sign channel at the
+  // estimated instant), then the chain, then the guard.
+  void step_with_friction(const Sample<S>& s, S d, S h) {
+    const int before = direction_.direction();
+    const auto change = direction_.next(s.t, d);
+    const int now = direction_.direction();
+    typename Chain::Signal v;
+    v(0) = d;
+    v(1) = S(1);
+    v(2) = s.torque;
+    v(sign_ch) = S(before);  // held over the step; the change is added below at its instant
+    S dpos = S(0);
+    if constexpr (F == Friction::asymmetric) {
+      dpos = now > 0 ? d : S(0);
+      v(pos_ch) = dpos;
+    }
+    for (int b = 0; b < k_; ++b) chain_[b].step(v, h);
+    if (change.changed) {
+      const S tau = S(std::max(0.0, s.t - change.at));
+      for (int b = 0; b < k_; ++b) chain_[b].add_step(sign_ch, S(now - before), tau);
+      ++est_.reversals;
+      guard_until_ = std::max(guard_until_, s.t + guard_time_);
+    }
+    if (direction_.standing(s.t)) guard_until_ = std::max(guard_until_, s.t + guard_time_);
+    for (int b = 0; b < k_; ++b) {
+      chain_[b].shift(0, d);
+      if constexpr (F == Friction::asymmetric) chain_[b].shift(pos_ch, dpos);
+    }
   }
 
   const Estimate<S>& reject(SampleStatus why) {
@@ -192,39 +328,71 @@ class Estimator {
   }
 
   bool active(double t) const { return !deferred_ && t - origin_ >= double(start_after_); }
+  bool guarded(double t) const {
+    if constexpr (F == Friction::viscous) {
+      return false;
+    } else {
+      return t < guard_until_ || direction_.direction() == 0;
+    }
+  }
 
   void form_rows(double t) {
-    const S mu = active(t) ? cfg_.drem.mu : S(0);
+    const bool on = active(t) && !guarded(t);
+    const S mu = on ? cfg_.drem.mu : S(0);
+    if (active(t) && !on) ++est_.guarded_samples;
+    if (on) {
+      seen_pos_ = seen_pos_ || direction_.direction() > 0;
+      seen_neg_ = seen_neg_ || direction_.direction() < 0;
+    }
+    est_.guarded = active(t) && !on;
     for (int b = 0; b < k_; ++b) {
       const auto& ch = chain_[b];
       phi_(b, 0) = mu * ch.output(2, 2, 0);  // p^2/(p+beta)^2 [theta]
-      phi_(b, 1) = mu * ch.output(1, 2, 0);  // p/(p+beta)^2 [theta]
-      phi_(b, 2) = mu * ch.state(2, 1);      // 1/(p+beta)^2 [1]
+      if constexpr (F == Friction::asymmetric) {
+        const S pos = ch.output(1, 2, pos_ch);         // p/(p+beta)^2 [theta+]
+        phi_(b, 1) = mu * pos;                         // f_pos
+        phi_(b, 2) = mu * (ch.output(1, 2, 0) - pos);  // f_neg: p/(p+beta)^2 [theta-]
+      } else {
+        phi_(b, 1) = mu * ch.output(1, 2, 0);  // p/(p+beta)^2 [theta]
+      }
+      if constexpr (F != Friction::viscous) phi_(b, Q - 2) = mu * ch.state(2, sign_ch);
+      phi_(b, Q - 1) = mu * ch.state(2, 1);  // 1/(p+beta)^2 [1]
       psi_(b) = mu * ch.state(2, 2);         // 1/(p+beta)^2 [T]
     }
+  }
+
+  void publish_theta(const Theta& th) {
+    est_.j = th(0);
+    if constexpr (F == Friction::asymmetric) {
+      est_.f_pos = th(1);
+      est_.f_neg = th(2);
+      est_.f = (th(1) + th(2)) / S(2);
+    } else {
+      est_.f = est_.f_pos = est_.f_neg = th(1);
+    }
+    if constexpr (F != Friction::viscous) est_.f_c = th(Q - 2);
+    est_.tau_L = th(Q - 1);
   }
 
   void publish(double t, SampleStatus status) {
     est_.t = t;
     est_.status = status;
-    const Vec3& th = drem_.theta();
-    est_.j = th(0);
-    est_.f = th(1);
-    est_.tau_L = th(2);
+    publish_theta(drem_.theta());
     est_.w = drem_.w();
     est_.delta = drem_.delta();
     est_.active = active(t);
     est_.converged = drem_.converged();
     est_.skipped = drem_.skipped();
+    est_.direction = direction_.direction();
   }
 
   Config cfg_;
   Problems problems_;
   int k_ = 0;
-  using Chain = LagChain<S, 2, 3>;  // channels (theta relative to the last sample, 1, T)
   Chain chain_[MaxBetas];
   Stage drem_;
   AngleIncrement<S> angle_;
+  Direction<S> direction_;
   Rows phi_;
   Column psi_;
   Estimate<S> est_;
@@ -232,8 +400,107 @@ class Estimator {
   StepClock<S> clock_;
   double t_prev_ = 0.0;
   double origin_ = 0.0;
+  double guard_time_ = 0.0;
+  double guard_until_ = 0.0;
+  S raw_prev_ = S(0);
   bool started_ = false;
   bool deferred_ = false;
+  bool seen_pos_ = false, seen_neg_ = false;
+};
+
+/// The estimator of the friction model that Config::friction names.
+template <Real S, int MaxBetas = 4>
+class Estimator {
+ public:
+  using Config = mechanical::Config<S, MaxBetas>;
+  template <Friction F>
+  using Of = FrictionEstimator<S, MaxBetas, F>;
+
+  explicit Estimator(const Config& cfg = Config{}, const Keys& keys = Keys{}) {
+    switch (cfg.friction) {
+      case Friction::coulomb:
+        model_.template emplace<1>(cfg, keys);
+        break;
+      case Friction::asymmetric:
+        model_.template emplace<2>(cfg, keys);
+        break;
+      default:  // viscous, or an unknown value that validate() reports
+        model_.template emplace<0>(cfg, keys);
+        break;
+    }
+  }
+
+  void reset() {
+    visit([](auto& m) { m.reset(); });
+  }
+  void defer_start() {
+    visit([](auto& m) { m.defer_start(); });
+  }
+  void set_origin(double t) {
+    visit([t](auto& m) { m.set_origin(t); });
+  }
+  const Estimate<S>& update(const Sample<S>& s) { return update(s, S(-1)); }
+  const Estimate<S>& update(const Sample<S>& s, S h_given) {
+    switch (model_.index()) {
+      case 1:
+        return std::get_if<1>(&model_)->update(s, h_given);
+      case 2:
+        return std::get_if<2>(&model_)->update(s, h_given);
+      default:
+        return std::get_if<0>(&model_)->update(s, h_given);
+    }
+  }
+
+  const Estimate<S>& estimate() const {
+    return visit([](const auto& m) -> const Estimate<S>& { return m.estimate(); });
+  }
+  const Problems& problems() const {
+    return visit([](const auto& m) -> const Problems& { return m.problems(); });
+  }
+  bool valid() const { return problems().ok(); }
+  const Config& config() const {
+    return visit([](const auto& m) -> const Config& { return m.config(); });
+  }
+  S start_after() const {
+    return visit([](const auto& m) { return m.start_after(); });
+  }
+  Friction friction() const { return Friction(model_.index()); }
+  /// Unknowns of the model in use (3, 4 or 5).
+  int parameters() const { return parameter_count(friction()); }
+  Identified identified() const {
+    return visit([](const auto& m) { return m.identified(); });
+  }
+  /// The estimator of friction model F, null when another is in use.
+  template <Friction F>
+  const Of<F>* as() const {
+    return std::get_if<static_cast<std::size_t>(F)>(&model_);
+  }
+
+ private:
+  template <typename Fn>
+  decltype(auto) visit(Fn&& fn) {
+    switch (model_.index()) {
+      case 1:
+        return fn(*std::get_if<1>(&model_));
+      case 2:
+        return fn(*std::get_if<2>(&model_));
+      default:
+        return fn(*std::get_if<0>(&model_));
+    }
+  }
+  template <typename Fn>
+  decltype(auto) visit(Fn&& fn) const {
+    switch (model_.index()) {
+      case 1:
+        return fn(*std::get_if<1>(&model_));
+      case 2:
+        return fn(*std::get_if<2>(&model_));
+      default:
+        return fn(*std::get_if<0>(&model_));
+    }
+  }
+
+  std::variant<Of<Friction::viscous>, Of<Friction::coulomb>, Of<Friction::asymmetric>> model_;
 };
 
 }  // namespace dremlib::mechanical

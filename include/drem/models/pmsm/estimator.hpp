@@ -194,7 +194,7 @@ class Estimator {
     est_.stage2.w = m.w;
     est_.stage2.delta = m.delta;
     est_.stage2.active = m.active;
-    est_.stage2.skipped = stage2_.drem().skipped();
+    est_.stage2.skipped = stage2_.estimate().skipped;
     est_.stage2.converged = m.converged && (per_unit() ? d1.converged() : true);
   }
 
