@@ -207,6 +207,11 @@ std::shared_ptr<ComparisonRecord> pmsm_record(
   const auto est_ptr = std::make_unique<dremlib::pmsm::Estimator<double>>(cfg);
   auto& est = *est_ptr;
   if (!est.valid()) throw std::logic_error("pmsm: invalid estimator configuration");
+  // The baselines run on the viscous stage 2's regression.
+  const auto* viscous = est.stage2().as<dremlib::mechanical::Friction::viscous>();
+  if (!viscous) {
+    throw ConfigError("stage2.friction", "drem compare pmsm compares the viscous model only");
+  }
   StageRecord s1, s2;
   s1.name = "stage 1";
   s1.n = 3;
@@ -215,7 +220,7 @@ std::shared_ptr<ComparisonRecord> pmsm_record(
   s1.params = {0, 1, 2};
   s2.name = "stage 2";
   s2.n = 3;
-  s2.rows = static_cast<int>(est.stage2().phi().rows());
+  s2.rows = static_cast<int>(viscous->phi().rows());
   s2.generator = CompareGenerator::constant(3);
   s2.params = {3, 4, 5};
   for (std::size_t k = 0; k < samples.size(); ++k) {
@@ -228,7 +233,7 @@ std::shared_ptr<ComparisonRecord> pmsm_record(
     }
     const double h = k == 0 ? 0.0 : in.t - samples[k - 1].t;
     s1.add(h, est.stage1().psi(), est.stage1().phi());
-    s2.add(h, est.stage2().psi(), est.stage2().phi());
+    s2.add(h, viscous->psi(), viscous->phi());
     rec->t.push_back(in.t);
     rec->truth.insert(rec->truth.end(), truth.begin() + static_cast<long>(6 * k),
                       truth.begin() + static_cast<long>(6 * k + 6));

@@ -132,6 +132,8 @@ int rows_through(Reader& reader, CsvWriter& writer, Model* model,
   if (rows == 0 && bad == 0) {
     std::fprintf(stderr, "drem: warning: %s has a header but no data rows\n",
                  reader.name().c_str());
+  } else {
+    for (const auto& w : model->finish()) std::fprintf(stderr, "drem: warning: %s\n", w.c_str());
   }
   return exit_ok;
 }

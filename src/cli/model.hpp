@@ -48,6 +48,10 @@ class Model {
   // Must not allocate on success. On a bad sample (e.g. t before signal.t0) return the reason and
   // leave the state as it was: with --skip-bad-rows the run goes on with the next row.
   virtual RowError update(double t, std::span<const double> in, std::span<double> out) = 0;
+
+  // Warnings about the whole record once the last row is in (e.g. parameters the data did not
+  // determine), one line each; the framework prints them to stderr as "drem: warning: ...".
+  virtual std::vector<std::string> finish() const { return {}; }
 };
 
 struct ModelAdapter {

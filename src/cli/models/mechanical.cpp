@@ -3,7 +3,9 @@
 // docs/pmsm.md and docs/real-data.md):
 //   drem estimate mechanical --input log.csv --set columns.torque=torque_meas
 // Input columns t, theta (angle [rad], wrapped or not), torque [N m] (their names set by
-// columns.theta and columns.torque); output columns t, j, f, tau_L, w, converged (1 or 0).
+// columns.theta and columns.torque); output columns t, j, f, tau_L, w, converged (1 or 0) for
+// the viscous model, and for friction = coulomb / asymmetric t, j, f, f_c, tau_L / t, j, f_pos,
+// f_neg, f_c, tau_L, then w, converged and NAME_identified for each parameter.
 // The keys are those of the PMSM model's stage 2 (mechanical_keys.hpp) at the top level, in one
 // table with preset and the columns; the library's dremlib::mechanical::Estimator does the work.
 #include <memory>
@@ -45,14 +47,37 @@ const KeyTable<Cfg>& mechanical_table() {
   return table;
 }
 
+// The output columns of each friction model (docs/outputs.md): the parameters in the
+// regression's order, w, converged, then NAME_identified for the friction models.
+std::vector<std::string> parameter_names(dremlib::mechanical::Friction f) {
+  using dremlib::mechanical::Friction;
+  switch (f) {
+    case Friction::coulomb:
+      return {"j", "f", "f_c", "tau_L"};
+    case Friction::asymmetric:
+      return {"j", "f_pos", "f_neg", "f_c", "tau_L"};
+    default:
+      return {"j", "f", "tau_L"};
+  }
+}
+
 class Mechanical final : public Model {
  public:
   Mechanical(const Cfg& cfg, std::string theta, std::string torque)
-      : est_(cfg), theta_(std::move(theta)), torque_(std::move(torque)) {}
+      : est_(cfg),
+        names_(parameter_names(cfg.friction)),
+        theta_(std::move(theta)),
+        torque_(std::move(torque)) {}
 
   std::vector<std::string> inputs() const override { return {theta_, torque_}; }
   std::vector<std::string> outputs() const override {
-    return {"j", "f", "tau_L", "w", "converged"};
+    std::vector<std::string> out = names_;
+    out.push_back("w");
+    out.push_back("converged");
+    if (flags()) {
+      for (const auto& n : names_) out.push_back(n + "_identified");
+    }
+    return out;
   }
 
   RowError update(double t, std::span<const double> in, std::span<double> out) override {
@@ -61,16 +86,49 @@ class Mechanical final : public Model {
     if (e.status != SampleStatus::accepted && e.status != SampleStatus::first) {
       return std::string(dremlib::mechanical::to_string(e.status));
     }
-    out[0] = e.j;
-    out[1] = e.f;
-    out[2] = e.tau_L;
-    out[3] = e.w;
-    out[4] = e.converged ? 1.0 : 0.0;
+    using dremlib::mechanical::Friction;
+    std::size_t i = 0;
+    out[i++] = e.j;
+    if (est_.friction() == Friction::asymmetric) {
+      out[i++] = e.f_pos;
+      out[i++] = e.f_neg;
+    } else {
+      out[i++] = e.f;
+    }
+    if (est_.friction() != Friction::viscous) out[i++] = e.f_c;
+    out[i++] = e.tau_L;
+    out[i++] = e.w;
+    out[i++] = e.converged ? 1.0 : 0.0;
+    if (flags()) {
+      const auto id = est_.identified();
+      for (std::size_t p = 0; p < names_.size(); ++p) out[i++] = id[p] ? 1.0 : 0.0;
+    }
     return std::nullopt;
   }
 
+  std::vector<std::string> finish() const override {
+    if (!flags()) return {};
+    const auto& e = est_.estimate();
+    const auto id = est_.identified();
+    std::string missing;
+    for (std::size_t p = 0; p < names_.size(); ++p) {
+      if (!id[p]) missing += (missing.empty() ? "" : ", ") + names_[p];
+    }
+    if (missing.empty()) return {};
+    std::string why = e.direction == 0 ? "the axis never moved"
+                      : e.reversals == 0
+                          ? "the axis moved one way only (f_c and tau_L are seen only as f_c "
+                            "sign(theta') + tau_L)"
+                          : "the motion does not separate them";
+    return {"the data do not determine " + missing + ": " + why +
+            " (columns NAME_identified; docs/mechanical.md)"};
+  }
+
  private:
+  bool flags() const { return est_.friction() != dremlib::mechanical::Friction::viscous; }
+
   dremlib::mechanical::Estimator<double> est_;
+  std::vector<std::string> names_;
   std::string theta_, torque_;
 };
 

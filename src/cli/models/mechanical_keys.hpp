@@ -17,6 +17,7 @@ namespace dremcli::mechanical_keys {
 
 using Drem = dremlib::mechanical::DremSettings<double>;
 using Mech = dremlib::mechanical::Config<double>;
+using dremlib::mechanical::Friction;
 
 // The DREM back end shared by both PMSM stages and the mechanical model (keys as DremSettings'
 // validate() names them, but `prior` for theta0); prior_help says what the three numbers are.
@@ -79,6 +80,27 @@ inline std::vector<Key<Mech>> keys() {
        io::hold<Mech>([](Mech& c) -> dremlib::Hold& { return c.theta_hold; })},
       {"torque_hold", "string", "hold of the torque signal", "torque_hold", "",
        io::hold<Mech>([](Mech& c) -> dremlib::Hold& { return c.torque_hold; })},
+      {"friction", "string",
+       "viscous (f theta'), coulomb (+ f_c sign(theta')) or asymmetric (f_pos, f_neg by the "
+       "direction, + f_c sign(theta'))",
+       "friction", "",
+       io::choice<Mech, Friction>([](Mech& c) -> Friction& { return c.friction; },
+                                  {{"viscous", Friction::viscous},
+                                   {"coulomb", Friction::coulomb},
+                                   {"asymmetric", Friction::asymmetric}})},
+      {"theta_wrapped", "boolean",
+       "the angle may wrap at 2 pi (false: a linear position, every step taken as it is)", "", "",
+       io::value<Mech, bool>([](Mech& c) -> bool& { return c.theta_wrapped; })},
+      {"direction_hysteresis", "number",
+       "coulomb, asymmetric: the angle must come back by more than this to reverse [angle "
+       "units]; 0: the smallest step seen (one encoder count)",
+       "direction_hysteresis", "",
+       io::value<Mech, double>([](Mech& c) -> double& { return c.direction_hysteresis; })},
+      {"reversal_guard", "number",
+       "coulomb, asymmetric: zero weight after each reversal and standstill, in time constants "
+       "of the slowest beta",
+       "reversal_guard", "",
+       io::value<Mech, double>([](Mech& c) -> double& { return c.reversal_guard; })},
   };
   for (auto& d : nest<Mech, Drem>(drem_keys("prior (j, f, tau_L)"), "", "",
                                   [](Mech& c) -> Drem& { return c.drem; })) {

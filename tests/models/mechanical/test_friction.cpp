@@ -222,7 +222,8 @@ TEST(MechanicalFriction, one_way_motion_leaves_f_c_and_tau_L_not_identified) {
   Estimator<double> est(with(Friction::coulomb));
   for (const auto& s : rec) est.update({s.t, s.theta, s.torque});
   const auto id = est.identified();
-  EXPECT_EQ(est.estimate().reversals, 1);  // from rest, one way
+  EXPECT_EQ(est.estimate().reversals, 0);  // from rest, one way
+  EXPECT_EQ(est.estimate().direction, 1);
   EXPECT_TRUE(id[0]);                      // j
   EXPECT_TRUE(id[1]);                      // f
   EXPECT_FALSE(id[2]);                     // f_c

@@ -305,7 +305,7 @@ class FrictionEstimator {
     if (change.changed) {
       const S tau = S(std::max(0.0, s.t - change.at));
       for (int b = 0; b < k_; ++b) chain_[b].add_step(sign_ch, S(now - before), tau);
-      ++est_.reversals;
+      if (before != 0) ++est_.reversals;
       guard_until_ = std::max(guard_until_, s.t + guard_time_);
     }
     if (direction_.standing(s.t)) guard_until_ = std::max(guard_until_, s.t + guard_time_);
