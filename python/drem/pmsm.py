@@ -17,7 +17,9 @@ the extension exports from the command's library) with the dots made underscores
 (required), ``stage1_alphas``, ``stage1_gamma``, ``stage2_betas``, ``stage2_start`` (a number [s]
 or "auto"), ... (the table, with the defaults, ends this docstring). Dotted keys are accepted too
 (``**{"stage1.gamma": 100}``), and ``config=`` takes the CLI's TOML file. Output columns: t, R, L,
-lambda_m, j, f, tau_L, stage1_w, stage2_w, stage1_converged, stage2_converged (bool).
+lambda_m, j, f, tau_L, stage1_w, stage2_w, stage1_converged, stage2_converged (bool); with
+``stage2_friction="coulomb"`` f_c after f (``"asymmetric"``: f_pos, f_neg, f_c in f's place) and
+NAME_identified (bool) for stage 2's parameters at the end (``Estimator.columns``).
 """
 
 from __future__ import annotations
@@ -60,10 +62,18 @@ class Estimator:
         self.options = _resolve(config, pole_pairs, kwargs)
         self._impl = _drem.pmsm.Estimator(options.dotted(self.options))
 
+    @property
+    def columns(self) -> tuple[str, ...]:
+        """This estimator's output columns (:data:`columns` unless stage2.friction is set)."""
+        return tuple(self._impl.columns)
+
     def update(self, t: float, theta: float, i_alpha: float, i_beta: float, u_alpha: float,
-               u_beta: float) -> Estimate:
-        return Estimate(*self._impl.update(float(t), float(theta), float(i_alpha), float(i_beta),
-                                           float(u_alpha), float(u_beta)))
+               u_beta: float) -> Any:
+        row = self._impl.update(float(t), float(theta), float(i_alpha), float(i_beta),
+                                float(u_alpha), float(u_beta))
+        if len(row) == len(columns):
+            return Estimate(*row)
+        return namedtuple("Estimate", self.columns)(*row)
 
     def run(self, t: Any, theta: Any, i: Any, u: Any, *, every: int = 1) -> Result:
         tt = as_time(t)
@@ -73,7 +83,7 @@ class Estimator:
             raise ValueError(f"every: must be >= 1, got {every}")
         arrays = self._impl.run(tt, as_signal(theta, n, "theta"), as_signals(i, 2, n, "i"),
                                 as_signals(u, 2, n, "u"), every)
-        return Result("pmsm", columns, arrays, self.options)
+        return Result("pmsm", self.columns, arrays, self.options)
 
     def reset(self) -> None:
         self._impl.reset()

@@ -9,7 +9,8 @@
 //     .run(t, theta, i[2, N], u[2, N], every) -> dict   in C++, GIL released
 //     .reset()
 //   _drem.pmsm.columns   t, R, L, lambda_m, j, f, tau_L, stage1_w, stage2_w, stage1_converged,
-//                        stage2_converged
+//                        stage2_converged (the viscous stage 2; Estimator.columns: its own, with
+//                        f_c and NAME_identified for stage2.friction coulomb / asymmetric)
 #include <pybind11/stl.h>
 
 #include <array>
@@ -32,10 +33,11 @@ namespace mech = dremlib::mechanical;
 using Est = pmsm::Estimator<double>;
 using Cfg = pmsm::Config<double>;
 namespace columns = dremcli::columns;
-constexpr std::size_t ncols = 1 + columns::pmsm.size();  // t, then the drem command's columns
-constexpr std::size_t first_flag = 1 + columns::pmsm_first_flag;
-const char* name(std::size_t j) {
-  return j == 0 ? "t" : columns::pmsm[j - 1];
+// t, then the drem command's columns for stage 2's friction model.
+std::vector<std::string> names_for(const Cfg& c) {
+  std::vector<std::string> n = {"t"};
+  for (auto& s : columns::pmsm_columns(c.stage2.friction)) n.push_back(std::move(s));
+  return n;
 }
 
 Cfg make_config(const py::dict& d) {
@@ -52,17 +54,25 @@ Cfg make_config(const py::dict& d) {
 
 class Stream {
  public:
-  explicit Stream(const py::dict& d) : cfg_(make_config(d)) { reset(); }
+  explicit Stream(const py::dict& d) : cfg_(make_config(d)), names_(names_for(cfg_)) {
+    for (const auto& n : names_) flag_.push_back(columns::pmsm_flag(n));
+    reset();
+  }
+
+  py::tuple columns() const {
+    py::list cols;
+    for (const auto& n : names_) cols.append(n);
+    return py::tuple(cols);
+  }
 
   void reset() { est_ = std::make_unique<Est>(cfg_); }
 
   py::tuple update(double t, double theta, double ia, double ib, double ua, double ub) {
-    std::array<double, ncols> row{};
+    std::vector<double> row(names_.size());
     if (const char* why = step({t, theta, ia, ib, ua, ub}, row)) throw py::value_error(why);
-    py::tuple out(ncols);
-    for (std::size_t j = 0; j < ncols; ++j) {
-      out[j] =
-          j >= first_flag ? py::object(py::bool_(row[j] != 0)) : py::object(py::float_(row[j]));
+    py::tuple out(names_.size());
+    for (std::size_t j = 0; j < names_.size(); ++j) {
+      out[j] = flag_[j] ? py::object(py::bool_(row[j] != 0)) : py::object(py::float_(row[j]));
     }
     return out;
   }
@@ -76,8 +86,9 @@ class Stream {
     }
     if (every < 1) throw py::value_error("every must be >= 1");
     const std::size_t rows = decimated(std::size_t(n), every);
+    const std::size_t ncols = names_.size();
     std::vector<Array> out;
-    std::array<double*, ncols> ptr{};
+    std::vector<double*> ptr(ncols);
     for (std::size_t j = 0; j < ncols; ++j) {
       out.emplace_back(static_cast<py::ssize_t>(rows));
       ptr[j] = out.back().mutable_data();
@@ -90,7 +101,7 @@ class Stream {
     std::size_t bad = 0;
     {
       py::gil_scoped_release release;
-      std::array<double, ncols> row{};
+      std::vector<double> row(ncols);
       std::size_t k = 0;
       for (std::size_t r = 0; r < std::size_t(n); ++r) {
         why = step({tp[r], th[r], ip[r], ip[n + r], up[r], up[n + r]}, row);
@@ -110,27 +121,29 @@ class Stream {
     }
     py::dict d;
     for (std::size_t j = 0; j < ncols; ++j) {
-      if (j >= first_flag) {
-        d[name(j)] = py::array(out[j]).attr("astype")("bool");
+      if (flag_[j]) {
+        d[names_[j].c_str()] = py::array(out[j]).attr("astype")("bool");
       } else {
-        d[name(j)] = out[j];
+        d[names_[j].c_str()] = out[j];
       }
     }
     return d;
   }
 
  private:
-  const char* step(const pmsm::Sample<double>& s, std::array<double, ncols>& row) {
+  const char* step(const pmsm::Sample<double>& s, std::vector<double>& row) {
     const auto& e = est_->update(s);
     if (e.status != pmsm::SampleStatus::accepted && e.status != pmsm::SampleStatus::first) {
       return mech::to_string(e.status);
     }
     row[0] = e.t;
-    columns::pmsm_row(e, std::span(row).subspan<1>());
+    columns::pmsm_row(*est_, std::span(row).subspan(1));
     return nullptr;
   }
 
   Cfg cfg_;
+  std::vector<std::string> names_;
+  std::vector<bool> flag_;
   std::unique_ptr<Est> est_;
 };
 
@@ -139,7 +152,7 @@ class Stream {
 void bind_pmsm(py::module_& m) {
   export_keys(m, dremcli::pmsm_keys::table());
   py::list cols;
-  for (std::size_t j = 0; j < ncols; ++j) cols.append(name(j));
+  for (const auto& n : names_for(Cfg{})) cols.append(n);
   m.attr("columns") = py::tuple(cols);
   py::class_<Stream>(m, "Estimator", "dremlib::pmsm::Estimator<double> (see drem.pmsm)")
       .def(py::init<const py::dict&>(), py::arg("config"))
@@ -147,7 +160,8 @@ void bind_pmsm(py::module_& m) {
            py::arg("i_beta"), py::arg("u_alpha"), py::arg("u_beta"))
       .def("run", &Stream::run, py::arg("t"), py::arg("theta"), py::arg("i"), py::arg("u"),
            py::arg("every") = 1)
-      .def("reset", &Stream::reset);
+      .def("reset", &Stream::reset)
+      .def_property_readonly("columns", &Stream::columns);
 }
 
 }  // namespace drempy

@@ -6,36 +6,95 @@
 #include <array>
 #include <cstddef>
 #include <span>
+#include <string>
+#include <vector>
 
 #include "drem/models/chirp/estimator.hpp"
 #include "drem/models/pmsm/estimator.hpp"
 
 namespace dremcli::columns {
 
-inline constexpr std::array<const char*, 10> pmsm = {"R",
-                                                     "L",
-                                                     "lambda_m",
-                                                     "j",
-                                                     "f",
-                                                     "tau_L",
-                                                     "stage1_w",
-                                                     "stage2_w",
-                                                     "stage1_converged",
-                                                     "stage2_converged"};
-/// The flag columns of pmsm: from this index on.
-inline constexpr std::size_t pmsm_first_flag = 8;
+/// Stage 2's parameters for its friction model (the mechanical model's, docs/mechanical.md).
+inline std::vector<std::string> stage2_parameters(dremlib::mechanical::Friction f) {
+  using dremlib::mechanical::Friction;
+  switch (f) {
+    case Friction::coulomb:
+      return {"j", "f", "f_c", "tau_L"};
+    case Friction::asymmetric:
+      return {"j", "f_pos", "f_neg", "f_c", "tau_L"};
+    default:
+      return {"j", "f", "tau_L"};
+  }
+}
 
-inline void pmsm_row(const dremlib::pmsm::Estimate<double>& e, std::span<double, pmsm.size()> out) {
-  out[0] = e.R;
-  out[1] = e.L;
-  out[2] = e.lambda_m;
-  out[3] = e.j;
-  out[4] = e.f;
-  out[5] = e.tau_L;
-  out[6] = e.stage1.w;
-  out[7] = e.stage2.w;
-  out[8] = e.stage1.converged ? 1.0 : 0.0;
-  out[9] = e.stage2.converged ? 1.0 : 0.0;
+/// The pmsm columns for stage 2's friction model: R, L, lambda_m, j, f, tau_L, stage1_w, stage2_w,
+/// stage1_converged, stage2_converged for the viscous model (the default); with
+/// Coulomb friction f_c after f (f_pos, f_neg in f's place for the asymmetric model), and
+/// NAME_identified for stage 2's parameters at the end (docs/outputs.md).
+inline std::vector<std::string> pmsm_columns(dremlib::mechanical::Friction f) {
+  std::vector<std::string> c = {"R", "L", "lambda_m"};
+  const auto p = stage2_parameters(f);
+  c.insert(c.end(), p.begin(), p.end());
+  for (const char* d : {"stage1_w", "stage2_w", "stage1_converged", "stage2_converged"}) {
+    c.emplace_back(d);
+  }
+  if (f != dremlib::mechanical::Friction::viscous) {
+    for (const auto& n : p) c.push_back(n + "_identified");
+  }
+  return c;
+}
+
+/// The warning for the parameters of a friction model that the record did not determine (empty
+/// when every one is determined; names: stage2_parameters, id: Estimator::identified()).
+template <typename Estimate>
+std::string not_determined(const std::vector<std::string>& names,
+                           const dremlib::mechanical::Identified& id, const Estimate& e) {
+  std::string missing;
+  for (std::size_t p = 0; p < names.size(); ++p) {
+    if (!id[p]) missing += (missing.empty() ? "" : ", ") + names[p];
+  }
+  if (missing.empty()) return {};
+  const char* why = e.direction == 0 ? "the axis never moved"
+                    : e.reversals == 0
+                        ? "the axis moved one way only (f_c and tau_L are seen only as f_c "
+                          "sign(theta') + tau_L)"
+                        : "the motion does not separate them";
+  return "the data do not determine " + missing + ": " + why +
+         " (columns NAME_identified; docs/mechanical.md)";
+}
+
+/// Whether a pmsm column is a flag (written as 1.0 or 0.0).
+inline bool pmsm_flag(const std::string& name) {
+  return name.ends_with("_converged") || name.ends_with("_identified");
+}
+
+/// Fills the pmsm_columns(est.stage2().friction()) of the newest estimate.
+template <typename Est>
+void pmsm_row(const Est& est, std::span<double> out) {
+  using dremlib::mechanical::Friction;
+  const auto& e = est.estimate();
+  const Friction f = est.stage2().friction();
+  std::size_t i = 0;
+  out[i++] = e.R;
+  out[i++] = e.L;
+  out[i++] = e.lambda_m;
+  out[i++] = e.j;
+  if (f == Friction::asymmetric) {
+    out[i++] = e.f_pos;
+    out[i++] = e.f_neg;
+  } else {
+    out[i++] = e.f;
+  }
+  if (f != Friction::viscous) out[i++] = e.f_c;
+  out[i++] = e.tau_L;
+  out[i++] = e.stage1.w;
+  out[i++] = e.stage2.w;
+  out[i++] = e.stage1.converged ? 1.0 : 0.0;
+  out[i++] = e.stage2.converged ? 1.0 : 0.0;
+  if (f != Friction::viscous) {
+    const auto id = est.stage2().identified();
+    for (int p = 0; p < est.stage2().parameters(); ++p) out[i++] = id[std::size_t(p)] ? 1.0 : 0.0;
+  }
 }
 
 inline constexpr std::array<const char*, 10> chirp = {

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "columns.hpp"
 #include "drem/models/mechanical/estimator.hpp"
 #include "mechanical_keys.hpp"
 #include "model.hpp"
@@ -47,25 +48,11 @@ const KeyTable<Cfg>& mechanical_table() {
   return table;
 }
 
-// The output columns of each friction model (docs/outputs.md): the parameters in the
-// regression's order, w, converged, then NAME_identified for the friction models.
-std::vector<std::string> parameter_names(dremlib::mechanical::Friction f) {
-  using dremlib::mechanical::Friction;
-  switch (f) {
-    case Friction::coulomb:
-      return {"j", "f", "f_c", "tau_L"};
-    case Friction::asymmetric:
-      return {"j", "f_pos", "f_neg", "f_c", "tau_L"};
-    default:
-      return {"j", "f", "tau_L"};
-  }
-}
-
 class Mechanical final : public Model {
  public:
   Mechanical(const Cfg& cfg, std::string theta, std::string torque)
       : est_(cfg),
-        names_(parameter_names(cfg.friction)),
+        names_(columns::stage2_parameters(cfg.friction)),
         theta_(std::move(theta)),
         torque_(std::move(torque)) {}
 
@@ -108,20 +95,9 @@ class Mechanical final : public Model {
 
   std::vector<std::string> finish() const override {
     if (!flags()) return {};
-    const auto& e = est_.estimate();
-    const auto id = est_.identified();
-    std::string missing;
-    for (std::size_t p = 0; p < names_.size(); ++p) {
-      if (!id[p]) missing += (missing.empty() ? "" : ", ") + names_[p];
-    }
-    if (missing.empty()) return {};
-    std::string why = e.direction == 0 ? "the axis never moved"
-                      : e.reversals == 0
-                          ? "the axis moved one way only (f_c and tau_L are seen only as f_c "
-                            "sign(theta') + tau_L)"
-                          : "the motion does not separate them";
-    return {"the data do not determine " + missing + ": " + why +
-            " (columns NAME_identified; docs/mechanical.md)"};
+    std::string w = columns::not_determined(names_, est_.identified(), est_.estimate());
+    if (w.empty()) return {};
+    return {w};
   }
 
  private:

@@ -96,14 +96,13 @@ namespace {
 
 class Pmsm final : public Model {
  public:
-  explicit Pmsm(const dremlib::pmsm::Config<double>& cfg) : est_(cfg) {}
+  explicit Pmsm(const dremlib::pmsm::Config<double>& cfg)
+      : est_(cfg), columns_(columns::pmsm_columns(cfg.stage2.friction)) {}
 
   std::vector<std::string> inputs() const override {
     return {"theta", "i_alpha", "i_beta", "u_alpha", "u_beta"};
   }
-  std::vector<std::string> outputs() const override {
-    return {columns::pmsm.begin(), columns::pmsm.end()};
-  }
+  std::vector<std::string> outputs() const override { return columns_; }
 
   RowError update(double t, std::span<const double> in, std::span<double> out) override {
     const auto& e = est_.update({t, in[0], in[1], in[2], in[3], in[4]});
@@ -111,12 +110,22 @@ class Pmsm final : public Model {
     if (e.status != SampleStatus::accepted && e.status != SampleStatus::first) {
       return std::string(dremlib::mechanical::to_string(e.status));
     }
-    columns::pmsm_row(e, out.first<columns::pmsm.size()>());
+    columns::pmsm_row(est_, out);
     return std::nullopt;
+  }
+
+  std::vector<std::string> finish() const override {
+    const auto& m = est_.stage2();
+    if (m.friction() == dremlib::mechanical::Friction::viscous) return {};
+    std::string w = columns::not_determined(columns::stage2_parameters(m.friction()),
+                                            m.identified(), m.estimate());
+    if (w.empty()) return {};
+    return {"stage 2: " + w};
   }
 
  private:
   dremlib::pmsm::Estimator<double> est_;
+  std::vector<std::string> columns_;
 };
 
 std::unique_ptr<Model> make_pmsm(ConfigReader& config) {

@@ -77,6 +77,39 @@ TEST(PmsmCli, estimate_gives_the_library_estimates_and_the_documented_columns) {
   EXPECT_LT(err.stage2(), 1e-3);
 }
 
+// stage2.friction = coulomb: f_c after f, NAME_identified for stage 2's parameters at the end, the
+// library's numbers. The simulated motor has no Coulomb friction and turns one way, so f_c and
+// tau_L are not separable: flagged, and said on stderr.
+TEST(PmsmCli, stage2_coulomb_friction_columns_and_flags) {
+  TempDir dir;
+  const std::string log = dir.write("log.csv", motor_log(log_run()));
+  const auto r =
+      run_drem({"estimate", "pmsm", "--input", log, "--set", "motor.pole_pairs=4", "--set",
+                "stage2.friction=\"coulomb\"", "--output", (dir / "est.csv").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string out = read_file(dir / "est.csv");
+  EXPECT_EQ(out.substr(0, out.find('\n')),
+            "t,R,L,lambda_m,j,f,f_c,tau_L,stage1_w,stage2_w,stage1_converged,stage2_converged,"
+            "j_identified,f_identified,f_c_identified,tau_L_identified");
+  const std::vector<double> v = last_row(out);
+  ASSERT_EQ(v.size(), 16u);
+  auto cfg = pmsm_test::defaults<double>(4);
+  cfg.stage2.friction = dremlib::mechanical::Friction::coulomb;
+  dremlib::pmsm::Estimator<double> est(cfg);
+  for (const auto& row : log_run().rows) est.update(pmsm_test::sample<double>(row));
+  const auto& e = est.estimate();
+  EXPECT_EQ(v[4], e.j);
+  EXPECT_EQ(v[5], e.f);
+  EXPECT_EQ(v[6], e.f_c);
+  EXPECT_EQ(v[7], e.tau_L);
+  EXPECT_EQ(v[14], 0.0);  // f_c: one way only
+  EXPECT_EQ(v[15], 0.0);  // tau_L
+  EXPECT_NE(
+      r.err.find("stage 2: the data do not determine f_c, tau_L: the axis moved one way only"),
+      std::string::npos)
+      << r.err;
+}
+
 TEST(PmsmCli, the_paper_preset_from_a_config_file_switches_on_at_the_papers_times) {
   TempDir dir;
   const std::string log = dir.write("log.csv", motor_log(log_run(), 10000));

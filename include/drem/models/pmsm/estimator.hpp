@@ -64,7 +64,10 @@ struct Estimate {
   S L = S(0);         ///< [H]
   S lambda_m = S(0);  ///< [Wb]
   S j = S(0);         ///< [kg m^2]
-  S f = S(0);         ///< [N m s]
+  S f = S(0);         ///< [N m s] (stage2.friction asymmetric: the mean of f_pos and f_neg)
+  S f_pos = S(0);     ///< [N m s] while the rotor turns forward (f unless asymmetric)
+  S f_neg = S(0);     ///< [N m s] backward (f unless asymmetric)
+  S f_c = S(0);       ///< Coulomb friction [N m] (0 for the viscous model)
   S tau_L = S(0);     ///< [N m]
   StageReport<S> stage1, stage2;
   SampleStatus status = SampleStatus::first;
@@ -190,6 +193,9 @@ class Estimator {
     const S scale = per_unit() ? est_.lambda_m : S(1);
     est_.j = scale * m.j;
     est_.f = scale * m.f;
+    est_.f_pos = scale * m.f_pos;
+    est_.f_neg = scale * m.f_neg;
+    est_.f_c = scale * m.f_c;
     est_.tau_L = scale * m.tau_L;
     est_.stage2.w = m.w;
     est_.stage2.delta = m.delta;
