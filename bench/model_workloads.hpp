@@ -199,7 +199,7 @@ class TimevaryingUpdate {
     std::vector<timevarying::Sample<S>> window;
     for (const auto& r : sim::simulate_nomoto(run)) {
       timevarying::Sample<S> s;
-      s.t = S(r.t);
+      s.t = r.t;
       s.y = S(r.y_measured);
       s.f[0] = S(r.y_measured * std::abs(r.y_measured));
       s.f[1] = S(r.u);

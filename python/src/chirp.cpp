@@ -127,16 +127,14 @@ class Stream {
   const char* step(double t, double y, std::array<double, ncols>& row) {
     if (!est_) {  // t0 = the first sample's t, as in the CLI
       if (!std::isfinite(t) || !std::isfinite(y))
-        return chirp::to_string(chirp::Status::non_finite);
-      if (!(t > 0)) return "first";
+        return dremlib::to_string(dremlib::SampleStatus::rejected_non_finite);
+      if (!(t > 0)) return "first t not > 0";
       chirp::Config<double> c = cfg_;
       c.t0 = t;
       est_.emplace(c);
     }
     const auto& e = est_->update({t, y});
-    if (e.status != chirp::Status::ok && e.status != chirp::Status::out_of_range) {
-      return chirp::to_string(e.status);
-    }
+    if (!dremlib::taken(e.status)) return dremlib::to_string(e.status);
     row[0] = static_cast<double>(e.t);
     columns::chirp_row(e, std::span(row).subspan<1>());
     return nullptr;
@@ -144,20 +142,20 @@ class Stream {
 
   std::string reason(const char* why, double t, double y) const {
     const std::string w(why);
-    if (w == "first") {
+    if (w == "first t not > 0") {
       return "t = " + repr(t) +
              " must be > 0 for the phase omega0 t^n (or set t0 and start the data there)";
     }
-    if (w == chirp::to_string(chirp::Status::before_t0)) {
+    if (w == dremlib::to_string(dremlib::SampleStatus::rejected_before_t0)) {
       return "t = " + repr(t) + " is before t0 = " + repr(t0());
     }
-    if (w == chirp::to_string(chirp::Status::time_not_increasing)) {
+    if (w == dremlib::to_string(dremlib::SampleStatus::rejected_time)) {
       return "t = " + repr(t) + " is not greater than the previous t = " + repr(est_->estimate().t);
     }
-    if (w == chirp::to_string(chirp::Status::non_finite)) {
+    if (w == dremlib::to_string(dremlib::SampleStatus::rejected_non_finite)) {
       return "t or y is not finite (t = " + repr(t) + ", y = " + repr(y) + ")";
     }
-    return "sample rejected: " + w;
+    return w;
   }
 
   chirp::Config<double> cfg_;

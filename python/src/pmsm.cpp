@@ -28,7 +28,6 @@ namespace drempy {
 namespace {
 
 namespace pmsm = dremlib::pmsm;
-namespace mech = dremlib::mechanical;
 using Est = pmsm::Estimator<double>;
 using Cfg = pmsm::Config<double>;
 namespace columns = dremcli::columns;
@@ -122,9 +121,7 @@ class Stream {
  private:
   const char* step(const pmsm::Sample<double>& s, std::array<double, ncols>& row) {
     const auto& e = est_->update(s);
-    if (e.status != pmsm::SampleStatus::accepted && e.status != pmsm::SampleStatus::first) {
-      return mech::to_string(e.status);
-    }
+    if (!dremlib::taken(e.status)) return dremlib::to_string(e.status);
     row[0] = e.t;
     columns::pmsm_row(e, std::span(row).subspan<1>());
     return nullptr;

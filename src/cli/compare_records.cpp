@@ -127,10 +127,9 @@ std::shared_ptr<ComparisonRecord> chirp_record(
   for (std::size_t k = 0; k < samples.size(); ++k) {
     const auto [t, y] = samples[k];
     const auto& e = est.update({t, y});
-    if (e.status != dremlib::chirp::Status::ok &&
-        e.status != dremlib::chirp::Status::out_of_range) {
+    if (!dremlib::taken(e.status)) {
       throw DataError("sample " + std::to_string(k + 1) + " (t = " + format_number(t) +
-                      "): " + dremlib::chirp::to_string(e.status));
+                      "): " + dremlib::to_string(e.status));
     }
     reg.push(t, y);
     const double h = k == 0                                  ? 0.0
@@ -221,10 +220,9 @@ std::shared_ptr<ComparisonRecord> pmsm_record(
   for (std::size_t k = 0; k < samples.size(); ++k) {
     const auto& in = samples[k];
     const auto& e = est.update(in);
-    using dremlib::pmsm::SampleStatus;
-    if (e.status != SampleStatus::accepted && e.status != SampleStatus::first) {
+    if (!dremlib::taken(e.status)) {
       throw DataError("sample " + std::to_string(k + 1) + " (t = " + format_number(in.t) +
-                      "): " + dremlib::mechanical::to_string(e.status));
+                      "): " + dremlib::to_string(e.status));
     }
     const double h = k == 0 ? 0.0 : in.t - samples[k - 1].t;
     s1.add(h, est.stage1().psi(), est.stage1().phi());

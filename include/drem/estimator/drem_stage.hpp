@@ -6,7 +6,8 @@
 // filter bank, already multiplied by the paper's mu(t)), Y_k r x 1 ([Pyrkin2023] eqs. 6 and 13, in
 // drem's column convention: the paper's Phi is our Phi^T).
 //
-// Extension (eq. 7, or a least-squares-like accumulation, [Korotina2020] eq. 13):
+// Extension (estimator/extension.hpp; eq. 7, or a least-squares-like accumulation,
+// [Korotina2020] eq. 13; Extension::none, the stack mixed as it is, is the timevarying model's):
 //   normal_equations:  M = Phi^T Phi,  N = Phi^T Y                       (the paper, eq. 7)
 //   kreisselmeier:     M' = -a M + Phi^T Phi,  N' = -a N + Phi^T Y,  M(0) = N(0) = 0
 //                      (products held first-order between samples, so M eta = N stays exact
@@ -31,18 +32,13 @@
 
 #include "drem/assert.hpp"
 #include "drem/common.hpp"
+#include "drem/estimator/extension.hpp"
 #include "drem/estimator/finite_time.hpp"
 #include "drem/regression/kreisselmeier.hpp"
 #include "drem/regression/mixing.hpp"
 #include "drem/regression/regression.hpp"
 
 namespace dremlib {
-
-/// How the stacked regression is made square.
-enum class Extension {
-  normal_equations,  ///< M = Phi^T Phi at each instant ([Pyrkin2023] eq. 7)
-  kreisselmeier,     ///< M' = -a M + Phi^T Phi: averages the normal equations over time
-};
 
 /// The configuration keys a stage reports its problems under (static strings).
 struct DremKeys {
@@ -90,7 +86,7 @@ struct DremSettings {
     p.check(!(std::isfinite(settle_time_constants) && settle_time_constants >= S(0)), k.settle,
             "must be finite and >= 0");
     p.check(extension != Extension::normal_equations && extension != Extension::kreisselmeier,
-            k.extension, "unknown extension");
+            k.extension, "must be normal_equations or kreisselmeier");
     p.check(!(std::isfinite(forgetting) && forgetting >= S(0)), k.forgetting,
             "must be finite and >= 0 [1/s]");
     p.check(!(std::isfinite(gamma) && gamma > S(0)), k.gamma, "must be finite and > 0");

@@ -140,13 +140,14 @@ class Chirp final : public Model {
     }
     const auto& e = est_->update({t, in[0]});
     switch (e.status) {
-      case dremlib::chirp::Status::ok:
-      case dremlib::chirp::Status::out_of_range:
+      case dremlib::SampleStatus::first:
+      case dremlib::SampleStatus::accepted:
+      case dremlib::SampleStatus::out_of_range:
         break;
-      case dremlib::chirp::Status::before_t0:
+      case dremlib::SampleStatus::rejected_before_t0:
         return "t = " + format_number(t) + " is before signal.t0 = " + format_number(cfg_.t0);
       default:
-        return std::string("sample rejected: ") + dremlib::chirp::to_string(e.status);
+        return std::string(dremlib::to_string(e.status));
     }
     columns::chirp_row(e, out.first<columns::chirp.size()>());
     return std::nullopt;

@@ -57,10 +57,7 @@ class Mechanical final : public Model {
 
   RowError update(double t, std::span<const double> in, std::span<double> out) override {
     const auto& e = est_.update({t, in[0], in[1]});
-    using dremlib::mechanical::SampleStatus;
-    if (e.status != SampleStatus::accepted && e.status != SampleStatus::first) {
-      return std::string(dremlib::mechanical::to_string(e.status));
-    }
+    if (!dremlib::taken(e.status)) return std::string(dremlib::to_string(e.status));
     out[0] = e.j;
     out[1] = e.f;
     out[2] = e.tau_L;

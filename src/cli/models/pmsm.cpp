@@ -107,10 +107,7 @@ class Pmsm final : public Model {
 
   RowError update(double t, std::span<const double> in, std::span<double> out) override {
     const auto& e = est_.update({t, in[0], in[1], in[2], in[3], in[4]});
-    using dremlib::pmsm::SampleStatus;
-    if (e.status != SampleStatus::accepted && e.status != SampleStatus::first) {
-      return std::string(dremlib::mechanical::to_string(e.status));
-    }
+    if (!dremlib::taken(e.status)) return std::string(dremlib::to_string(e.status));
     columns::pmsm_row(e, out.first<columns::pmsm.size()>());
     return std::nullopt;
   }

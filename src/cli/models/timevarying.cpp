@@ -96,11 +96,14 @@ std::vector<Key<Settings>> estimator_rows() {
        "estimator.peak_decay", "",
        io::value<Settings, double>([](Settings& s) -> double& { return s.peak_decay; })},
       {"estimator.extension", "string",
-       "kreisselmeier (all samples, carried along the generator) or none (per sample)",
+       "kreisselmeier (all samples, carried along the generator), none (per sample: the stack "
+       "itself when square) or normal_equations (per sample: Phi^T Phi)",
        "estimator.extension", "",
        io::choice<Settings, tv::Extension>(
            [](Settings& s) -> tv::Extension& { return s.extension; },
-           {{"kreisselmeier", tv::Extension::kreisselmeier}, {"none", tv::Extension::none}},
+           {{"kreisselmeier", tv::Extension::kreisselmeier},
+            {"none", tv::Extension::none},
+            {"normal_equations", tv::Extension::normal_equations}},
            "must be")},
       {"estimator.forgetting", "number", "forgetting rate of the extension [1/s]",
        "estimator.forgetting", "",

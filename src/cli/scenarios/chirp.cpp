@@ -131,10 +131,9 @@ class ChirpScenario final : public Simulation {
       double y = sig_.value(t);
       if (noise_sd_ > 0) y += noise(noise_sd_);
       const auto& e = est.update({static_cast<double>(t), y});
-      if (e.status != dremlib::chirp::Status::ok &&
-          e.status != dremlib::chirp::Status::out_of_range) {
-        throw std::runtime_error(std::string("sample at t = ") + format_number(double(t)) +
-                                 " rejected: " + dremlib::chirp::to_string(e.status));
+      if (!dremlib::taken(e.status)) {
+        throw std::runtime_error(std::string("sample at t = ") + format_number(double(t)) + ": " +
+                                 dremlib::to_string(e.status));
       }
       if (k % every_ != 0 && k != count - 1) continue;
       const Eigen::Vector3d truth = sig_.state(static_cast<long double>(e.anchor));

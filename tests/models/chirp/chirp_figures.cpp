@@ -147,9 +147,9 @@ void float_figures() {
     max_row("float, double, decorrelate off", est, r, 4, 8);
   }
   {
-    Estimator<float> est(chirp_test::config_for<float>(r));
+    Estimator<float, float> est(chirp_test::config_for<float>(r));
     max_row("float, float", est, r, 4, 8);
-    Estimator<float> est2(chirp_test::config_for<float>(r));
+    Estimator<float, float> est2(chirp_test::config_for<float>(r));
     max_row("float, float (over [4, 4.5] only)", est2, r, 4, 4.5);
   }
   std::printf(
@@ -176,7 +176,7 @@ void float_figures() {
   Estimator<float, double> est_short(short_memory);
   time_table(est_short, longer, {4, 5, 6, 7, 8, 9, 10, 12, 15, 20});
   std::printf("\nfloat, float time stamps, by time:\n\n");
-  Estimator<float> est2(chirp_test::config_for<float>(r));
+  Estimator<float, float> est2(chirp_test::config_for<float>(r));
   time_table(est2, r, {4, 5, 6, 7, 8});
 }
 

@@ -11,10 +11,10 @@
 namespace {
 
 using chirp_test::Record;
+using dremlib::SampleStatus;
 using dremlib::chirp::Clock;
 using dremlib::chirp::Config;
 using dremlib::chirp::Estimator;
-using dremlib::chirp::Status;
 
 TEST(ChirpEstimator, paper_example_at_10khz_keeps_A_and_omega0_within_1e_7_over_4_to_8_s) {
   const Record r = chirp_test::paper_example();
@@ -144,7 +144,7 @@ TEST(ChirpEstimator, float_time_stamps_alone_cost_more_than_1e_3_in_A_by_8_s) {
 
 TEST(ChirpEstimator, float_throughout_reproduces_the_paper_example_within_1e_3_to_6_5_s_only) {
   Record r = chirp_test::paper_example();
-  Estimator<float> early_est(chirp_test::config_for<float>(r)), late_est(early_est.config());
+  Estimator<float, float> early_est(chirp_test::config_for<float>(r)), late_est(early_est.config());
   const auto early = chirp_test::max_errors(early_est, r, 4.0, 6.5);
   const auto late = chirp_test::max_errors(late_est, r, 7.5, 8.0);
   std::printf(
@@ -300,7 +300,7 @@ TEST(ChirpEstimator, invalid_configuration_refuses_every_sample) {
   c.n = 1.0;
   Estimator<double> est(c);
   EXPECT_FALSE(est.valid());
-  EXPECT_EQ(est.update({1.0, 0.5}).status, Status::invalid_config);
+  EXPECT_EQ(est.update({1.0, 0.5}).status, SampleStatus::invalid_config);
   EXPECT_EQ(est.estimate().samples, 0u);
 }
 
@@ -308,22 +308,24 @@ template <typename S>
 void bad_samples_are_rejected_and_change_nothing() {
   const dremlib::sim::PowerLawChirp sig{};
   Config<S> cfg;
-  Estimator<S> est(cfg), clean(cfg);
-  EXPECT_EQ(est.update({S(0.5), S(0)}).status, Status::before_t0);
+  Estimator<S, S> est(cfg), clean(cfg);
+  EXPECT_EQ(est.update({S(0.5), S(0)}).status, SampleStatus::rejected_before_t0);
   EXPECT_EQ(est.estimate().samples, 0u);
   for (int k = 0; k < 30000; ++k) {
     const double t = 1.0 + k * 1e-4;
     const S y = S(sig.value(t));
     if (k == 1000) {
-      EXPECT_EQ(est.update({S(t - 2e-4), y}).status, Status::time_not_increasing);
-      EXPECT_EQ(est.update({est.estimate().t, y}).status, Status::time_not_increasing);
-      EXPECT_EQ(est.update({S(t), std::numeric_limits<S>::quiet_NaN()}).status, Status::non_finite);
-      EXPECT_EQ(est.update({std::numeric_limits<S>::infinity(), y}).status, Status::non_finite);
-      EXPECT_EQ(est.update({S(0.9), y}).status, Status::before_t0);
+      EXPECT_EQ(est.update({S(t - 2e-4), y}).status, SampleStatus::rejected_time);
+      EXPECT_EQ(est.update({est.estimate().t, y}).status, SampleStatus::rejected_time);
+      EXPECT_EQ(est.update({S(t), std::numeric_limits<S>::quiet_NaN()}).status,
+                SampleStatus::rejected_non_finite);
+      EXPECT_EQ(est.update({std::numeric_limits<S>::infinity(), y}).status,
+                SampleStatus::rejected_non_finite);
+      EXPECT_EQ(est.update({S(0.9), y}).status, SampleStatus::rejected_before_t0);
     }
     const auto& e = est.update({S(t), y});
     const auto& f = clean.update({S(t), y});
-    ASSERT_EQ(e.status, Status::ok);
+    ASSERT_EQ(e.status, k == 0 ? SampleStatus::first : SampleStatus::accepted);
     ASSERT_EQ(e.A, f.A) << "at t = " << t;
     ASSERT_EQ(e.theta, f.theta);
   }

@@ -17,8 +17,10 @@ TEST(ChirpLongRecord, ten_million_samples_stay_finite_and_within_1e_4_once_settl
   // Largest errors per decade of t once settled.
   double decade_A[5] = {}, decade_w[5] = {}, decade_phi[5] = {};
   chirp_test::run(est, r, [&](double t, const auto& e) {
-    finite = finite && std::isfinite(e.A) && std::isfinite(e.omega0) && std::isfinite(e.phi) &&
-             std::isfinite(e.delta) && e.status == dremlib::chirp::Status::ok;
+    finite =
+        finite && std::isfinite(e.A) && std::isfinite(e.omega0) && std::isfinite(e.phi) &&
+        std::isfinite(e.delta) &&
+        (e.status == dremlib::SampleStatus::first || e.status == dremlib::SampleStatus::accepted);
     if (settled_at < 0 && e.settled) settled_at = t;
     if (settled_at < 0) return;
     stayed_settled = stayed_settled && e.settled;

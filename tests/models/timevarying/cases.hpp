@@ -111,16 +111,17 @@ inline std::vector<sim::NomotoSample> simulate(const Case& c) {
   return sim::simulate_nomoto(c.run);
 }
 
-/// Runs the estimator in scalar S over the samples; f is evaluated from the measured y.
+/// Runs the estimator in scalar S, with time stamps in S too, over the samples; f is evaluated
+/// from the measured y.
 template <typename S = double, typename Observe>
 Errors run_estimator(const Case& c, const std::vector<sim::NomotoSample>& data, double from,
                      double to, Observe&& observe) {
-  tv::Estimator<S> est(convert<S>(c.model));
+  tv::Estimator<S, S> est(convert<S>(c.model));
   Errors e;
   const bool a_moves = c.model.parameter[0].dim() > 1, b_moves = c.model.parameter[1].dim() > 1;
   for (const auto& s : data) {
     const S y = static_cast<S>(s.y_measured);
-    const tv::Sample<S> sample{
+    const tv::Sample<S, S> sample{
         static_cast<S>(s.t), y, {static_cast<S>(c.run.plant.f(s.y_measured)), static_cast<S>(s.u)}};
     const auto& out = est.update(sample);
     observe(s, out);

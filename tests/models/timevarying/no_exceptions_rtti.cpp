@@ -19,7 +19,7 @@ int main() {
   const double h = 1e-2;
   float err = 0.0f;
   for (int k = 0; k <= 600; ++k) {
-    const auto& e = est.update({float(t), float(y), {float(y), float(1.0 + std::sin(3 * t))}});
+    const auto& e = est.update({t, float(y), {float(y), float(1.0 + std::sin(3 * t))}});
     if (t > 4.0) err = std::fmax(err, std::fabs(e.value(1) - 2.0f));
     for (int j = 0; j < 20; ++j) {
       const double d = h / 20;

@@ -47,11 +47,14 @@
 // coordinates the gradient restarts with w = 1, so the reported w is the product of its w and the
 // w at every restart (exact for equal gains: all w_i are then equal).
 //
-// Rejected samples (status in the Estimate, state unchanged): t or y not finite, t < t0, t not
-// greater than the previous t, and any sample of an estimator whose configuration is invalid.
+// Estimate::status (estimator/sample_status.hpp): first for the first sample taken (the extension
+// starts, no gradient step), accepted, or out_of_range when the gradient refused a non-finite
+// Delta or Z. Rejected samples (state unchanged): t or y not finite, t < t0, t not greater than
+// the previous t, and any sample of an estimator whose configuration is invalid.
 //
-// Time is the type of the time stamps; it may be wider than S (Estimator<float, double>: float
-// arithmetic, double time stamps), see docs/chirp.md on float.
+// Time stamps are of type Time, double by default for every model (Estimator<float>: float
+// arithmetic, double time stamps; Estimator<float, float> for a target without double), see
+// docs/chirp.md on float.
 #pragma once
 
 #include <cmath>
@@ -61,6 +64,7 @@
 
 #include "drem/common.hpp"
 #include "drem/estimator/gradient.hpp"
+#include "drem/estimator/sample_status.hpp"
 #include "drem/models/chirp/config.hpp"
 #include "drem/models/chirp/regressor.hpp"
 #include "drem/regression/mixing.hpp"
@@ -71,41 +75,20 @@
 namespace dremlib::chirp {
 
 /// One measurement: the signal y at time t.
-template <Real S, Real Time = S>
+template <Real S, Real Time = double>
 struct Sample {
   Time t = Time(0);
   S y = S(0);
 };
 
-/// What became of the last sample given to update().
-enum class Status {
-  ok,                   ///< taken
-  invalid_config,       ///< rejected: Config::validate() found problems
-  non_finite,           ///< rejected: t or y is not finite
-  before_t0,            ///< rejected: t < t0
-  time_not_increasing,  ///< rejected: t <= the previous sample's t
-  out_of_range,         ///< taken, but Delta or Z was not finite: the gradient kept its state
-};
+/// What became of the last sample given to update(): the core's SampleStatus
+/// (estimator/sample_status.hpp), under the name Status too.
+using dremlib::SampleStatus;
+using Status = dremlib::SampleStatus;
+using dremlib::taken;
+using dremlib::to_string;
 
-inline const char* to_string(Status s) {
-  switch (s) {
-    case Status::ok:
-      return "ok";
-    case Status::invalid_config:
-      return "invalid configuration";
-    case Status::non_finite:
-      return "t or y is not finite";
-    case Status::before_t0:
-      return "sample before t0";
-    case Status::time_not_increasing:
-      return "time not increasing";
-    case Status::out_of_range:
-      return "Delta or Z not finite (out of the floating-point range)";
-  }
-  return "?";
-}
-
-template <Real S, Real Time = S>
+template <Real S, Real Time = double>
 struct Estimate {
   using Vec3 = Vector<S, 3>;
   Time t = Time(0);  ///< time of the last accepted sample (t0 before the first)
@@ -118,13 +101,13 @@ struct Estimate {
   S delta = S(0);  ///< det Psi after the last sample
   S w = S(1);      ///< share of the initial error still left (see the header)
   bool settled = false;
-  Status status = Status::ok;
+  SampleStatus status = SampleStatus::first;
   std::size_t samples = 0;         ///< samples taken
   std::size_t reanchors = 0;       ///< anchor moves so far
   std::size_t decorrelations = 0;  ///< changes of coordinates by L^-1 so far
 };
 
-template <Real S, Real Time = S>
+template <Real S, Real Time = double>
 class Estimator {
  public:
   using Config = chirp::Config<S>;
@@ -169,10 +152,11 @@ class Estimator {
   /// Takes one sample; no allocation, no throw. A rejected sample leaves the state unchanged and
   /// says why in status.
   const Estimate& update(const Sample& s) {
-    if (!problems_.ok()) return reject(Status::invalid_config);
-    if (!std::isfinite(s.t) || !std::isfinite(s.y)) return reject(Status::non_finite);
-    if (s.t < Time(cfg_.t0)) return reject(Status::before_t0);
-    if (started_ && !(s.t > reg_.t())) return reject(Status::time_not_increasing);
+    if (!problems_.ok()) return reject(SampleStatus::invalid_config);
+    if (!std::isfinite(s.t) || !std::isfinite(s.y))
+      return reject(SampleStatus::rejected_non_finite);
+    if (s.t < Time(cfg_.t0)) return reject(SampleStatus::rejected_before_t0);
+    if (started_ && !(s.t > reg_.t())) return reject(SampleStatus::rejected_time);
 
     // The step in t with the stamps' rounding taken out (signal/step_clock.hpp); in tau the steps
     // differ anyway.
@@ -181,9 +165,10 @@ class Estimator {
     products(coordinates_times(reg_.mu()), s.y);
     est_.t = s.t;
     ++est_.samples;
-    est_.status = Status::ok;
+    est_.status = SampleStatus::accepted;
     if (!started_) {
       started_ = true;
+      est_.status = SampleStatus::first;
       ext_.reset(products_);
       set_anchor();
       recover();
@@ -193,7 +178,7 @@ class Estimator {
     const Packed& e = ext_.step(products_, h);
     Vec3 z;
     const S delta = mix_symmetric(e, z);
-    if (!grad_.update(delta, z, h)) est_.status = Status::out_of_range;
+    if (!grad_.update(delta, z, h)) est_.status = SampleStatus::out_of_range;
     est_.delta = delta;
     if (cfg_.decorrelate && correlated(e)) decorrelate(unpack(e), s.y);
     if (cfg_.reanchor > S(0) && settled() && s.t - reg_.anchor() >= Time(cfg_.reanchor)) {
@@ -226,7 +211,7 @@ class Estimator {
  private:
   static constexpr S max_correlation = S(0.5);
 
-  const Estimate& reject(Status why) {
+  const Estimate& reject(SampleStatus why) {
     est_.status = why;
     return est_;
   }

@@ -27,12 +27,15 @@
 // holds the absolute angle: no cancellation of large numbers in p^2/(p+beta)^2 = v - 2 beta x_1
 // + beta^2 x_2, whatever the angle has grown to, which keeps float accurate on long runs.
 //
-// Timing: t is double (a float clock loses the step length within seconds); h = t_k - t_{k-1} with
-// the rounding of the stamps taken out (signal/step_clock.hpp), so uniform sampling computes the
+// Timing: time stamps are of type Time, double by default for every model (a float clock loses the
+// step length within seconds; float is for a target that must); h = t_k - t_{k-1} with the
+// rounding of the stamps taken out (signal/step_clock.hpp), so uniform sampling computes the
 // filters' exponentials a handful of times per run instead of at every sample.
 //
 // Sample {t, theta, torque}; a sample with a non-finite value or a t not after the previous one is
-// rejected (reported in Estimate::status, counted in Estimate::rejected) and the state is kept.
+// rejected (reported in Estimate::status, counted in Estimate::rejected) and the state is kept; a
+// step the estimator refused (Delta or Z not finite) is SampleStatus::out_of_range, counted in
+// Estimate::skipped.
 // All memory is taken at construction; update() allocates nothing and throws nothing.
 #pragma once
 
@@ -50,16 +53,16 @@
 
 namespace dremlib::mechanical {
 
-template <Real S>
+template <Real S, Real Time = double>
 struct Sample {
-  double t = 0.0;   ///< [s]
-  S theta = S(0);   ///< mechanical angle [rad], wrapped to [0, 2 pi) or continuous
-  S torque = S(0);  ///< torque acting on the rotor [N m] (or any unit: j, f, tau_L follow it)
+  Time t = Time(0);  ///< [s]
+  S theta = S(0);    ///< mechanical angle [rad], wrapped to [0, 2 pi) or continuous
+  S torque = S(0);   ///< torque acting on the rotor [N m] (or any unit: j, f, tau_L follow it)
 };
 
-template <Real S>
+template <Real S, Real Time = double>
 struct Estimate {
-  double t = 0.0;
+  Time t = Time(0);
   S j = S(0);           ///< inertia [kg m^2]
   S f = S(0);           ///< viscous friction [N m s]
   S tau_L = S(0);       ///< load torque [N m]
@@ -72,10 +75,12 @@ struct Estimate {
   long skipped = 0;   ///< estimator steps refused for a non-finite Delta or Z (overflow)
 };
 
-template <Real S, int MaxBetas = 4>
+template <Real S, int MaxBetas = 4, Real Time = double>
 class Estimator {
  public:
   using Config = mechanical::Config<S, MaxBetas>;
+  using Sample = mechanical::Sample<S, Time>;
+  using Estimate = mechanical::Estimate<S, Time>;
   /// Extension, mixing and the finite-time estimator of (j, f, tau_L), one row per beta.
   using Stage = DremStage<S, MaxBetas>;
   using Rows = typename Stage::Rows;
@@ -99,9 +104,9 @@ class Estimator {
   void reset() {
     started_ = false;
     deferred_ = false;
-    origin_ = 0.0;
+    origin_ = Time(0);
     clock_.reset();
-    est_ = Estimate<S>{};
+    est_ = Estimate{};
     if (!problems_.ok()) {
       est_.status = SampleStatus::invalid_config;
       return;
@@ -115,16 +120,16 @@ class Estimator {
   /// Keeps data out of the estimator until set_origin() (the PMSM model waits for its flux).
   void defer_start() { deferred_ = true; }
   /// The start is counted from t (instead of the first sample).
-  void set_origin(double t) {
+  void set_origin(Time t) {
     deferred_ = false;
     origin_ = t;
   }
 
-  const Estimate<S>& update(const Sample<S>& s) { return update(s, S(-1)); }
+  const Estimate& update(const Sample& s) { return update(s, S(-1)); }
 
   /// The same with the step h of this sample already taken out of the stamps by a StepClock on
   /// the same time stamps (the PMSM model's, so that it is computed once); h <= 0: computed here.
-  const Estimate<S>& update(const Sample<S>& s, S h_given) {
+  const Estimate& update(const Sample& s, S h_given) {
     if (!problems_.ok()) {
       est_.status = SampleStatus::invalid_config;
       return est_;
@@ -136,8 +141,8 @@ class Estimator {
       start(s);
       return est_;
     }
-    const double dt = s.t - t_prev_;
-    if (!(dt > 0.0)) return reject(SampleStatus::rejected_time);
+    const Time dt = s.t - t_prev_;
+    if (!(dt > Time(0))) return reject(SampleStatus::rejected_time);
     const S h = h_given > S(0) ? h_given : clock_.step(t_prev_, s.t);
 
     // The chain is relative to theta_{k-1}: its input goes from 0 to the increment.
@@ -147,12 +152,12 @@ class Estimator {
     rereference(d);
     t_prev_ = s.t;
     form_rows(s.t);
-    drem_.step(phi_, psi_, h);
-    publish(s.t, SampleStatus::accepted);
+    const bool stepped = drem_.step(phi_, psi_, h);
+    publish(s.t, stepped ? SampleStatus::accepted : SampleStatus::out_of_range);
     return est_;
   }
 
-  const Estimate<S>& estimate() const { return est_; }
+  const Estimate& estimate() const { return est_; }
   const Problems& problems() const { return problems_; }
   bool valid() const { return problems_.ok(); }
   const Config& config() const { return cfg_; }
@@ -164,7 +169,7 @@ class Estimator {
   const Stage& drem() const { return drem_; }
 
  private:
-  void start(const Sample<S>& s) {
+  void start(const Sample& s) {
     started_ = true;
     t_prev_ = s.t;
     if (!deferred_) origin_ = s.t;
@@ -179,7 +184,7 @@ class Estimator {
     publish(s.t, SampleStatus::first);
   }
 
-  const Estimate<S>& reject(SampleStatus why) {
+  const Estimate& reject(SampleStatus why) {
     ++est_.rejected;
     est_.status = why;
     return est_;
@@ -191,9 +196,9 @@ class Estimator {
     for (int b = 0; b < k_; ++b) chain_[b].shift(0, c);
   }
 
-  bool active(double t) const { return !deferred_ && t - origin_ >= double(start_after_); }
+  bool active(Time t) const { return !deferred_ && t - origin_ >= Time(start_after_); }
 
-  void form_rows(double t) {
+  void form_rows(Time t) {
     const S mu = active(t) ? cfg_.drem.mu : S(0);
     for (int b = 0; b < k_; ++b) {
       const auto& ch = chain_[b];
@@ -204,7 +209,7 @@ class Estimator {
     }
   }
 
-  void publish(double t, SampleStatus status) {
+  void publish(Time t, SampleStatus status) {
     est_.t = t;
     est_.status = status;
     const Vec3& th = drem_.theta();
@@ -227,11 +232,11 @@ class Estimator {
   AngleIncrement<S> angle_;
   Rows phi_;
   Column psi_;
-  Estimate<S> est_;
+  Estimate est_;
   S start_after_ = S(0);
-  StepClock<S> clock_;
-  double t_prev_ = 0.0;
-  double origin_ = 0.0;
+  StepClock<S, Time> clock_;
+  Time t_prev_ = Time(0);
+  Time origin_ = Time(0);
   bool started_ = false;
   bool deferred_ = false;
 };

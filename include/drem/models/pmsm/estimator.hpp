@@ -10,7 +10,8 @@
 //
 // Sample at t_k: theta the MECHANICAL angle (wrapped to [0, 2 pi) or continuous), i the
 // alpha-beta currents at t_k, u the alpha-beta voltage applied over [t_k, t_{k+1}) (as an
-// inverter holds it). Units: s, rad, A, V; estimates in Ohm, H, Wb, kg m^2, N m s, N m.
+// inverter holds it). Units: s, rad, A, V; estimates in Ohm, H, Wb, kg m^2, N m s, N m. Time
+// stamps are of type Time, double by default for every model (float for a target that must).
 //
 // Stage 2's torque (config.hpp, Stage2Torque): by default the torque per unit flux
 // n_p i^T J C(theta) (= T / lambda_m), whose estimates (j, f, tau_L) / lambda_m are multiplied by
@@ -18,9 +19,10 @@
 // lambda_m-hat C(theta) (eq. 13). (n_p i^T J lambda = n_p lambda_m i^T J C since i^T J i = 0.)
 //
 // A sample with a non-finite value or a t not after the previous one is rejected: reported in
-// Estimate::status, counted in Estimate::rejected, the state kept. update() allocates nothing
-// and throws nothing; an estimator built from an invalid configuration estimates nothing and
-// reports SampleStatus::invalid_config (problems() lists what is wrong).
+// Estimate::status, counted in Estimate::rejected, the state kept. A step either stage's estimator
+// refused (Delta or Z not finite) is SampleStatus::out_of_range (StageReport::skipped counts them).
+// update() allocates nothing and throws nothing; an estimator built from an invalid configuration
+// estimates nothing and reports SampleStatus::invalid_config (problems() lists what is wrong).
 #pragma once
 
 #include <cmath>
@@ -35,11 +37,13 @@
 
 namespace dremlib::pmsm {
 
-using mechanical::SampleStatus;
+using dremlib::SampleStatus;
+using dremlib::taken;
+using dremlib::to_string;
 
-template <Real S>
+template <Real S, Real Time = double>
 struct Sample {
-  double t = 0.0;    ///< [s]
+  Time t = Time(0);  ///< [s]
   S theta = S(0);    ///< mechanical rotor angle [rad]
   S i_alpha = S(0);  ///< stator currents [A]
   S i_beta = S(0);
@@ -57,9 +61,9 @@ struct StageReport {
   long skipped = 0;        ///< estimator steps refused for a non-finite Delta or Z (overflow)
 };
 
-template <Real S>
+template <Real S, Real Time = double>
 struct Estimate {
-  double t = 0.0;
+  Time t = Time(0);
   S R = S(0);         ///< [Ohm]
   S L = S(0);         ///< [H]
   S lambda_m = S(0);  ///< [Wb]
@@ -71,11 +75,13 @@ struct Estimate {
   long rejected = 0;  ///< samples rejected so far
 };
 
-template <Real S, int MaxAlphas = 4, int MaxBetas = 4>
+template <Real S, int MaxAlphas = 4, int MaxBetas = 4, Real Time = double>
 class Estimator {
  public:
   using Config = pmsm::Config<S, MaxAlphas, MaxBetas>;
-  using Mechanical = mechanical::Estimator<S, MaxBetas>;
+  using Sample = pmsm::Sample<S, Time>;
+  using Estimate = pmsm::Estimate<S, Time>;
+  using Mechanical = mechanical::Estimator<S, MaxBetas, Time>;
   using Two = Vector<S, 2>;
 
   explicit Estimator(const Config& cfg) : cfg_(cfg), problems_(cfg.validate()) {
@@ -98,17 +104,17 @@ class Estimator {
     if (!problems_.ok()) return;
     started_ = false;
     clock_.reset();
-    stage1_converged_at_ = std::numeric_limits<double>::quiet_NaN();
+    stage1_converged_at_ = std::numeric_limits<Time>::quiet_NaN();
     stage1_.reset();
     stage2_.reset();
     // The paper's torque carries stage 1's estimate: with the automatic start, stage 2 counts its
     // settling time from the moment stage 1 has converged.
     if (!per_unit() && !cfg_.stage2.drem.start) stage2_.defer_start();
-    est_ = Estimate<S>{};
-    publish(0.0, SampleStatus::first);
+    est_ = Estimate{};
+    publish(Time(0), SampleStatus::first);
   }
 
-  const Estimate<S>& update(const Sample<S>& s) {
+  const Estimate& update(const Sample& s) {
     if (!problems_.ok()) {
       est_.status = SampleStatus::invalid_config;
       return est_;
@@ -117,7 +123,7 @@ class Estimator {
           std::isfinite(s.i_beta) && std::isfinite(s.u_alpha) && std::isfinite(s.u_beta))) {
       return reject(SampleStatus::rejected_non_finite);
     }
-    if (started_ && !(s.t - t_prev_ > 0.0)) return reject(SampleStatus::rejected_time);
+    if (started_ && !(s.t - t_prev_ > Time(0))) return reject(SampleStatus::rejected_time);
 
     const S e = S(cfg_.pole_pairs) * s.theta;
     const Two c(std::cos(e), std::sin(e));
@@ -132,19 +138,21 @@ class Estimator {
       status = SampleStatus::first;
     } else {
       h = clock_.step(t_prev_, s.t);
-      stage1_.step(i, u, c, mu1(s.t), h);
+      if (!stage1_.step(i, u, c, mu1(s.t), h)) status = SampleStatus::out_of_range;
     }
     t_prev_ = s.t;
     if (!per_unit() && std::isnan(stage1_converged_at_) && stage1_.drem().converged()) {
       stage1_converged_at_ = s.t;
       if (!cfg_.stage2.drem.start) stage2_.set_origin(s.t);
     }
-    stage2_.update({s.t, s.theta, torque(i, c)}, h);  // the same stamps: the same step
+    // The same stamps: the same step.
+    const SampleStatus m = stage2_.update({s.t, s.theta, torque(i, c)}, h).status;
+    if (m == SampleStatus::out_of_range) status = m;
     publish(s.t, status);
     return est_;
   }
 
-  const Estimate<S>& estimate() const { return est_; }
+  const Estimate& estimate() const { return est_; }
   const Problems& problems() const { return problems_; }
   bool valid() const { return problems_.ok(); }
   const Config& config() const { return cfg_; }
@@ -154,8 +162,8 @@ class Estimator {
  private:
   bool per_unit() const { return cfg_.stage2_torque == Stage2Torque::per_unit_flux; }
 
-  S mu1(double t) const {
-    return t - t_first_ >= double(stage1_.start_after()) ? cfg_.stage1.drem.mu : S(0);
+  S mu1(Time t) const {
+    return t - t_first_ >= Time(stage1_.start_after()) ? cfg_.stage1.drem.mu : S(0);
   }
 
   // Stage 2's torque signal at this sample (i^T J x = -i_alpha x_beta + i_beta x_alpha).
@@ -167,13 +175,13 @@ class Estimator {
     return np * (-i(0) * lam(1) + i(1) * lam(0));
   }
 
-  const Estimate<S>& reject(SampleStatus why) {
+  const Estimate& reject(SampleStatus why) {
     ++est_.rejected;
     est_.status = why;
     return est_;
   }
 
-  void publish(double t, SampleStatus status) {
+  void publish(Time t, SampleStatus status) {
     est_.t = t;
     est_.status = status;
     const auto& d1 = stage1_.drem();
@@ -202,11 +210,11 @@ class Estimator {
   Problems problems_;
   Stage1<S, MaxAlphas> stage1_;
   Mechanical stage2_;
-  Estimate<S> est_;
-  StepClock<S> clock_;  // the steps of both stages (stage 2 takes them from here)
-  double t_first_ = 0.0;
-  double t_prev_ = 0.0;
-  double stage1_converged_at_ = 0.0;
+  Estimate est_;
+  StepClock<S, Time> clock_;  // the steps of both stages (stage 2 takes them from here)
+  Time t_first_ = Time(0);
+  Time t_prev_ = Time(0);
+  Time stage1_converged_at_ = Time(0);
   bool started_ = false;
 };
 

@@ -34,6 +34,7 @@
 #include <limits>
 
 #include "drem/common.hpp"
+#include "drem/estimator/extension.hpp"
 #include "drem/estimator/generator.hpp"
 #include "drem/signal/hold.hpp"
 
@@ -104,8 +105,10 @@ struct Parameter {
 ///   gain gamma (measured in docs/timevarying.md: it fails unless gamma is large).
 enum class Normalization { energy, peak };
 
-/// How the stacked regression Y = Phi theta (r x q) is made square before mixing:
+/// How the stacked regression Y = Phi theta (r x q) is made square before mixing: the core's
+/// Extension (estimator/extension.hpp), every value of it, in this model:
 /// - none: the paper's; with r = q, Phi itself (Cramer's rule), with r > q, Phi^T Phi;
+/// - normal_equations: Phi^T Phi, Phi^T Y of the sample, also with r = q;
 /// - kreisselmeier: the equations of all past samples carried along the generator,
 ///     M_k = e^(-alpha h) F^T M_(k-1) F + h Phi_k^T Phi_k,
 ///     N_k = e^(-alpha h) F^T N_(k-1)   + h Phi_k^T Y_k,       F = exp(-G h).
@@ -115,7 +118,7 @@ enum class Normalization { energy, peak };
 ///   keeps it in square-root form, R theta(t_k) = zeta with R^T R = M_k
 ///   (regression/square_root_kreisselmeier.hpp), so that float carries cond(R), not cond(M) =
 ///   cond(R)^2.
-enum class Extension { none, kreisselmeier };
+using dremlib::Extension;
 
 /// The estimator's settings: the [estimator] table of the drem command.
 template <Real S>
@@ -317,8 +320,9 @@ struct Config {
                                   "generator states)");
       }
     }
-    s.check(e.extension != Extension::none && e.extension != Extension::kreisselmeier, "extension",
-            "must be none or kreisselmeier");
+    s.check(e.extension != Extension::none && e.extension != Extension::normal_equations &&
+                e.extension != Extension::kreisselmeier,
+            "extension", "must be none, normal_equations or kreisselmeier");
     s.check(!(std::isfinite(e.forgetting) && e.forgetting >= S(0)), "forgetting",
             "must be finite and >= 0");
     s.check(!(std::isfinite(e.gamma) && e.gamma > S(0)), "gamma", "must be finite and > 0");

@@ -8,9 +8,10 @@
 //      exact steps for the holds, z(0) = y(0): the exact regression Y = Phi theta
 //      (Y_i = y - z(l_i)), Phi r x u (u unknowns: q, and e(0) with initial_error);
 //   2. extension (config.hpp, Extension): none (the paper: Phi itself when r = u, else the normal
-//      equations Phi^T Phi, Phi^T Y), or Kreisselmeier along the generator (all samples'
-//      equations carried by exp(-G h), kept in square-root form R theta(t_k) = zeta, exact at
-//      every sample: regression/square_root_kreisselmeier.hpp);
+//      equations Phi^T Phi, Phi^T Y), normal_equations (Phi^T Phi, Phi^T Y whatever r), or
+//      Kreisselmeier along the generator (all samples' equations carried by exp(-G h), kept in
+//      square-root form R theta(t_k) = zeta, exact at every sample:
+//      regression/square_root_kreisselmeier.hpp);
 //   3. mixing (the paper's eq. (8) and Remark 1): Delta = det(M), Z = adj(M) N by
 //      closed-form cofactors (Cramer's rule, u <= 4; an SVD adjugate beyond);
 //   4. the finite-time estimator with the generator (the paper's Statement 2 in the xi-form,
@@ -23,12 +24,15 @@
 //      exactness untouched; peak: the core's GainScaling).
 //
 // Estimate: every a_k(t) with its generator's derivatives (theta), w, Delta and `converged`.
+// Time stamps are of type Time, double by default for every model (float for a target that must).
 // Memory is fixed at construction (capacities in config.hpp; sizeof(Estimator<double>) is 53 kB,
 // Estimator<float> 34 kB, mostly the banks' coefficients); update() neither allocates nor throws.
-// Without extension and with as many banks as unknowns (the paper's settings) the stack Phi, Y is
+// With Extension::none and as many banks as unknowns (the paper's settings) the stack Phi, Y is
 // mixed where the banks formed it (m() and n() are then the banks' phi() and y()).
-// A sample with a non-finite value or a time not after the previous sample is rejected
-// (accepted = false) and leaves the state as it was.
+// Estimate::status (estimator/sample_status.hpp): first, accepted, out_of_range (the estimator
+// refused a non-finite Delta or Z and kept its estimate), or why the sample was rejected: a
+// non-finite value, a time not after the previous sample, an invalid configuration; a rejected
+// sample leaves the state as it was. Estimate::accepted is taken(status).
 #pragma once
 
 #include <array>
@@ -39,6 +43,7 @@
 #include "drem/common.hpp"
 #include "drem/estimator/finite_time.hpp"
 #include "drem/estimator/generator.hpp"
+#include "drem/estimator/sample_status.hpp"
 #include "drem/models/timevarying/config.hpp"
 #include "drem/models/timevarying/filter_bank.hpp"
 #include "drem/regression/mixing.hpp"
@@ -48,19 +53,23 @@
 
 namespace dremlib::timevarying {
 
+using dremlib::SampleStatus;
+using dremlib::taken;
+using dremlib::to_string;
+
 /// What is measured at one instant: y and the regressor values f_k (in the Config's order).
-template <Real S>
+template <Real S, Real Time = double>
 struct Sample {
-  S t = S(0);
+  Time t = Time(0);
   S y = S(0);
   std::array<S, max_parameters> f{};
 };
 
-template <Real S>
+template <Real S, Real Time = double>
 struct Estimate {
   using Theta = Vector<S, Eigen::Dynamic, max_states>;
 
-  S t = S(0);
+  Time t = Time(0);
   /// The stacked generator states (theta_1, ..., theta_K): parameter k's value at
   /// theta(offset[k]), its j-th derivative at theta(offset[k] + j), j < dim[k].
   Theta theta;
@@ -72,15 +81,18 @@ struct Estimate {
   S delta = S(0);          ///< Delta = det of the mixed regression at this sample
   /// w < rho (rho = 1: w < 1): the estimate is the data's, not the prior's.
   bool converged = false;
-  bool accepted = false;  ///< whether update() took the sample
+  SampleStatus status = SampleStatus::first;  ///< what update() did with the sample
+  bool accepted = false;  ///< taken(status): update() took the sample (false before any)
 
   /// a_k^(j)(t), the j-th derivative of parameter k (j = 0: the parameter).
   S value(int k, int j = 0) const { return theta(offset[static_cast<std::size_t>(k)] + j); }
 };
 
-template <Real S>
+template <Real S, Real Time = double>
 class Estimator {
  public:
+  using Sample = timevarying::Sample<S, Time>;
+  using Estimate = timevarying::Estimate<S, Time>;
   static constexpr int Dyn = Eigen::Dynamic;
   using Bank = FilterBank<S>;
   using Core = FiniteTime<S, Dyn, max_unknowns>;
@@ -108,7 +120,7 @@ class Estimator {
     core_ = Core(fc);
     energy_ = e.normalized && e.normalization == Normalization::energy;
     extend_ = e.extension == Extension::kreisselmeier;
-    square_ = !extend_ && bank_.rows() == u_;
+    square_ = e.extension == Extension::none && bank_.rows() == u_;
     if (extend_) accumulation_ = Accumulation(u_, e.forgetting);
     m_.setZero(u_, u_);
     n_.setZero(u_);
@@ -134,24 +146,27 @@ class Estimator {
     z_.setZero();
     energy_scale_ = S(0);
     energy_sum_ = S(0);
-    publish(S(0), S(0));
+    publish(Time(0), S(0));
+    est_.status = SampleStatus::first;  // no sample yet: none taken
     est_.accepted = false;
   }
 
   /// Takes one sample. The first one (after construction or reset()) only starts the filters;
   /// the estimate is then the prior. No allocation, no throw.
-  const Estimate<S>& update(const Sample<S>& s) {
-    est_.accepted = false;
-    if (!problems_.ok() || !finite(s)) return est_;
+  const Estimate& update(const Sample& s) {
+    if (!problems_.ok()) return reject(SampleStatus::invalid_config);
+    if (!finite(s)) return reject(SampleStatus::rejected_non_finite);
     if (!started_) {
       bank_.reset(s.y, s.f);
       started_ = true;
       t_ = s.t;
       est_.t = s.t;
-      est_.accepted = true;
+      set_status(SampleStatus::first);
       return est_;
     }
-    if (!(s.t - t_ > S(0)) || !std::isfinite(s.t - t_)) return est_;
+    if (!(s.t - t_ > Time(0)) || !std::isfinite(s.t - t_)) {
+      return reject(SampleStatus::rejected_time);
+    }
     const S h = clock_.step(t_, s.t);  // the stamps' rounding taken out (signal/step_clock.hpp)
     bank_.step(s.y, s.f, h);
     S delta;
@@ -166,14 +181,15 @@ class Estimator {
     }
     const S raw_delta = delta;
     if (energy_) scale_by_energy(delta, h);
-    core_.update(delta, z_, h);  // a non-finite (Delta, Z) leaves the estimator as it was
+    // A non-finite (Delta, Z) leaves the estimator as it was.
+    const bool stepped = core_.update(delta, z_, h);
     t_ = s.t;
     publish(s.t, raw_delta);
-    est_.accepted = true;
+    set_status(stepped ? SampleStatus::accepted : SampleStatus::out_of_range);
     return est_;
   }
 
-  const Estimate<S>& estimate() const { return est_; }
+  const Estimate& estimate() const { return est_; }
   const Problems& problems() const { return problems_; }
   bool valid() const { return problems_.ok(); }
   const Config<S>& config() const { return cfg_; }
@@ -189,7 +205,7 @@ class Estimator {
   const Core& finite_time() const { return core_; }
 
  private:
-  bool finite(const Sample<S>& s) const {
+  bool finite(const Sample& s) const {
     if (!std::isfinite(s.t) || !std::isfinite(s.y)) return false;
     for (int k = 0; k < cfg_.parameters; ++k) {
       if (!std::isfinite(s.f[static_cast<std::size_t>(k)])) return false;
@@ -197,7 +213,17 @@ class Estimator {
     return true;
   }
 
-  void publish(S t, S delta) {
+  const Estimate& reject(SampleStatus why) {
+    set_status(why);
+    return est_;
+  }
+
+  void set_status(SampleStatus why) {
+    est_.status = why;
+    est_.accepted = taken(why);
+  }
+
+  void publish(Time t, S delta) {
     est_.t = t;
     est_.theta = core_.theta().head(q_);
     est_.initial_error = u_ > q_ ? core_.theta()(q_) : S(0);
@@ -233,14 +259,14 @@ class Estimator {
   Generator<S, Dyn, max_unknowns> gen_;
   Core core_;
   bool energy_ = false, extend_ = false;
-  bool square_ = false;        // no extension and as many banks as unknowns: M = Phi, N = Y
+  bool square_ = false;        // Extension::none and as many banks as unknowns: M = Phi, N = Y
   Accumulation accumulation_;  // the Kreisselmeier extension (extend_)
   Square m_;                   // m_, n_: the normal equations mixed (neither square_ nor extend_)
   Vec n_, z_;
   S energy_scale_ = S(0), energy_sum_ = S(0);
-  Estimate<S> est_;
-  S t_ = S(0);
-  StepClock<S, S> clock_;
+  Estimate est_;
+  Time t_ = Time(0);
+  StepClock<S, Time> clock_;
   bool started_ = false;
 };
 
