@@ -13,6 +13,7 @@ drem_add_test(drem_core_tests
   test_floating_point_edges.cpp
   test_fast_math.cpp
   test_assert.cpp
+  test_sample_status.cpp
   test_no_allocation.cpp)
 
 drem_add_no_exceptions_rtti_check(core no_exceptions_rtti.cpp)

@@ -303,6 +303,43 @@ pm::Estimate<double> run_pmsm(double scale) {
   return e;
 }
 
+// 1e+300: Delta overflows and the stages refuse their steps; each model reports such a sample as
+// out_of_range, a taken sample, and the PMSM model exactly at the steps its stages count as
+// skipped.
+TEST(ModelEdges, steps_refused_for_a_non_finite_delta_are_reported_as_out_of_range) {
+  const double scale = 1e300, R = 0.5, L = 2e-3, lam = 0.02, np = 4;
+  pm::Config<double> cfg;
+  cfg.pole_pairs = 4;
+  pm::Estimator<double> est(cfg);
+  const Motion m;
+  long refused = 0;
+  for (long k = 0; k <= 20000; ++k) {
+    const double t = double(k) * 5e-5;
+    const auto x = dremtest::pmsm_signals(m, t, R, L, lam, np);
+    const long before = est.estimate().stage1.skipped + est.estimate().stage2.skipped;
+    const auto& e = est.update(
+        {t, wrapped(m.theta(t)), scale * x.ia, scale * x.ib, scale * x.ua, scale * x.ub});
+    const bool skipped = e.stage1.skipped + e.stage2.skipped > before;
+    ASSERT_TRUE(dremlib::taken(e.status)) << k;
+    ASSERT_EQ(e.status == pm::SampleStatus::out_of_range, skipped) << k;
+    refused += skipped;
+  }
+  EXPECT_GT(refused, 0);
+
+  static tv::Estimator<double> tv_est(tv_config());  // 116 kB: not on the stack
+  TvData d;
+  d.scale = scale;
+  long tv_refused = 0;
+  for (long k = 0; k <= 2000; ++k) {
+    const auto& e = tv_est.update(d.at(k));
+    ASSERT_TRUE(e.accepted) << k;
+    ASSERT_EQ(e.accepted, dremlib::taken(e.status)) << k;
+    tv_refused += e.status == tv::SampleStatus::out_of_range;
+  }
+  EXPECT_GT(tv_refused, 0);
+  EXPECT_EQ(tv_est.estimate().value(0), 0.0);  // the prior: every step with Delta = inf refused
+}
+
 // i and u scaled alike: R and L do not change, lambda_m scales with them (the torque per unit
 // flux too, so j, f, tau_L scale as scale^2). 1e+-300: Delta overflows or underflows, the stages
 // never converge and the estimates stay finite. 1e+-100: the estimates of scale 1, scaled.

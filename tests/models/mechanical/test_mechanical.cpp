@@ -337,4 +337,23 @@ TEST(Mechanical, configuration_problems_name_their_keys) {
   EXPECT_EQ(est.update({0.0, 0.0, 0.0}).status, SampleStatus::invalid_config);
 }
 
+// Stamps k / 1024 s are exact in float (to 2^14 s): with Time = float every step, the start and
+// so every estimate are those of Time = double, bit for bit.
+TEST(MechanicalTime, exact_float_time_stamps_give_the_double_stamps_estimates_bit_for_bit) {
+  Estimator<double> with_double{Config<double>{}};
+  Estimator<double, 4, float> with_float{Config<double>{}};
+  const Motion m;
+  for (long k = 0; k <= 4 * 1024; ++k) {
+    const double t = double(k) / 1024.0;
+    const auto& a = with_double.update({t, m.theta(t), m.torque(t)});
+    const auto& b = with_float.update({float(t), m.theta(t), m.torque(t)});
+    ASSERT_EQ(b.status, a.status) << k;
+    ASSERT_EQ(b.j, a.j) << k;
+    ASSERT_EQ(b.f, a.f) << k;
+    ASSERT_EQ(b.tau_L, a.tau_L) << k;
+    ASSERT_EQ(b.w, a.w) << k;
+  }
+  EXPECT_TRUE(with_double.estimate().converged);
+}
+
 }  // namespace

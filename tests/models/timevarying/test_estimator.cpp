@@ -3,7 +3,9 @@
 // Every truth is the closed-form a(t), b(t) of a plant integrated by Boost.Odeint (cases.hpp).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <vector>
 
@@ -99,6 +101,56 @@ TEST(TimeVaryingDefaults, instantaneous_mixing_with_more_rows_than_unknowns_is_e
   c.model.estimator.extension = tv::Extension::none;
   c.model.estimator.set_lambdas({1, 2, 3, 4, 5, 6, 7});
   EXPECT_LT(run_estimator(c, 3.0).worst(), 7e-6);  // measured 5.7e-6
+}
+
+TEST(TimeVaryingPaper, normal_equations_of_the_square_stack_mix_phi_transpose_phi_and_converge) {
+  // Extension normal_equations with the paper's square stack: M = Phi^T Phi (Delta = det(Phi)^2)
+  // instead of Phi itself, the same unknowns.
+  auto c = dremlib::test::nomoto(1000.0);
+  c.model.estimator.extension = tv::Extension::normal_equations;
+  tv::Estimator<double> est(c.model);
+  ASSERT_TRUE(est.valid());
+  const auto data = dremlib::test::simulate(c);
+  double worst = 0;
+  for (const auto& s : data) {
+    const auto& e = est.update({s.t, s.y, {s.y * std::abs(s.y), s.u}});
+    const auto& phi = est.filters().phi();
+    ASSERT_EQ(phi.rows(), phi.cols());
+    const Eigen::MatrixXd ptp = phi.transpose() * phi;
+    ASSERT_TRUE(est.m().isApprox(ptp, 1e-12) || ptp.norm() == 0) << s.t;
+    if (s.t >= 3.0)
+      worst = std::max({worst, std::abs(e.value(0) - s.a[0]), std::abs(e.value(1) - s.b[0])});
+  }
+  std::printf(
+      "[ measured ] normal_equations, paper settings otherwise: max error %.2e over [3, 10] s\n",
+      worst);
+  EXPECT_TRUE(est.estimate().converged);
+  EXPECT_LT(worst, 3e-6);  // measured 1.6e-6
+}
+
+TEST(TimeVaryingEstimator, status_says_what_became_of_each_sample_and_accepted_is_taken_status) {
+  const auto c = with_defaults(dremlib::test::nomoto(1000.0));
+  const auto data = dremlib::test::simulate(c);
+  auto bad = c.model;
+  bad.estimator.gamma = -1;
+  tv::Estimator<double> invalid(bad), est(c.model);
+  EXPECT_EQ(invalid.update({0.0, 0.0, {}}).status, tv::SampleStatus::invalid_config);
+  EXPECT_FALSE(invalid.estimate().accepted);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t k = 0; k < 100; ++k) {
+    const auto& s = data[k];
+    const tv::Sample<double> sample{s.t, s.y, {s.y * std::abs(s.y), s.u}};
+    if (k == 50) {
+      const auto& e = est.update({s.t, nan, sample.f});
+      EXPECT_EQ(e.status, tv::SampleStatus::rejected_non_finite);
+      EXPECT_FALSE(e.accepted);
+      EXPECT_EQ(est.update({data[k - 1].t, s.y, sample.f}).status, tv::SampleStatus::rejected_time);
+      EXPECT_FALSE(est.estimate().accepted);
+    }
+    const auto& e = est.update(sample);
+    EXPECT_EQ(e.status, k == 0 ? tv::SampleStatus::first : tv::SampleStatus::accepted) << k;
+    EXPECT_EQ(e.accepted, dremlib::taken(e.status));
+  }
 }
 
 template <typename S>
