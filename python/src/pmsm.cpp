@@ -29,7 +29,6 @@ namespace drempy {
 namespace {
 
 namespace pmsm = dremlib::pmsm;
-namespace mech = dremlib::mechanical;
 using Est = pmsm::Estimator<double>;
 using Cfg = pmsm::Config<double>;
 namespace columns = dremcli::columns;
@@ -133,9 +132,7 @@ class Stream {
  private:
   const char* step(const pmsm::Sample<double>& s, std::vector<double>& row) {
     const auto& e = est_->update(s);
-    if (e.status != pmsm::SampleStatus::accepted && e.status != pmsm::SampleStatus::first) {
-      return mech::to_string(e.status);
-    }
+    if (!dremlib::taken(e.status)) return dremlib::to_string(e.status);
     row[0] = e.t;
     columns::pmsm_row(*est_, std::span(row).subspan(1));
     return nullptr;

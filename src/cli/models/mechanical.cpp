@@ -69,10 +69,7 @@ class Mechanical final : public Model {
 
   RowError update(double t, std::span<const double> in, std::span<double> out) override {
     const auto& e = est_.update({t, in[0], in[1]});
-    using dremlib::mechanical::SampleStatus;
-    if (e.status != SampleStatus::accepted && e.status != SampleStatus::first) {
-      return std::string(dremlib::mechanical::to_string(e.status));
-    }
+    if (!dremlib::taken(e.status)) return std::string(dremlib::to_string(e.status));
     using dremlib::mechanical::Friction;
     std::size_t i = 0;
     out[i++] = e.j;

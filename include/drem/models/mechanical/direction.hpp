@@ -22,21 +22,21 @@
 
 namespace dremlib::mechanical {
 
-template <Real S>
+template <Real S, Real Time = Time>
 class Direction {
  public:
   /// What next() found.
   struct Change {
     bool changed = false;  ///< the direction changed with this sample
     int from = 0, to = 0;  ///< the directions before and after (-1, 0, +1)
-    double at = 0.0;       ///< the estimated instant of the change (<= the sample's t)
+    Time at = Time(0);     ///< the estimated instant of the change (<= the sample's t)
   };
 
   /// hysteresis >= 0 (0: the smallest non-zero step), stand_time >= 0 [s].
-  Direction(S hysteresis = S(0), double stand_time = 0.0)
+  Direction(S hysteresis = S(0), Time stand_time = Time(0))
       : fixed_(hysteresis), stand_time_(stand_time) {}
 
-  void reset(double t) {
+  void reset(Time t) {
     dir_ = 0;
     smallest_ = S(0);
     rel_ = S(0);
@@ -47,7 +47,7 @@ class Direction {
   }
 
   /// The sample at t, d = its angle increment.
-  Change next(double t, S d) {
+  Change next(Time t, S d) {
     Change c;
     c.from = dir_;
     const S ad = std::abs(d);
@@ -107,13 +107,13 @@ class Direction {
 
   int direction() const { return dir_; }
   /// The angle has not moved beyond the hysteresis for longer than stand_time.
-  bool standing(double t) const { return t - t_moved_ > stand_time_; }
+  bool standing(Time t) const { return t - t_moved_ > stand_time_; }
   /// The hysteresis in use.
   S hysteresis() const { return fixed_ > S(0) ? fixed_ : smallest_; }
 
  private:
   // A new extreme at t (r_before: the sample before it, relative to it, at t_before).
-  void begin(double t, S r_before, double t_before) {
+  void begin(Time t, S r_before, Time t_before) {
     t_first_ = t_last_ = t;
     t_before_ = t_before;
     r_before_ = r_before;
@@ -122,34 +122,34 @@ class Direction {
     r_after_ = S(0);
   }
 
-  double reversal_instant() const {
+  Time reversal_instant() const {
     if (t_last_ > t_first_ || !(t_before_ < t_first_)) {  // flat: the middle of the crossings
-      const double in = t_before_ < t_first_ ? 0.5 * (t_before_ + t_first_) : t_first_;
-      const double out = 0.5 * (t_last_ + t_after_);
-      return 0.5 * (in + out);
+      const Time in = t_before_ < t_first_ ? Time(0.5) * (t_before_ + t_first_) : t_first_;
+      const Time out = Time(0.5) * (t_last_ + t_after_);
+      return Time(0.5) * (in + out);
     }
     // One peak sample at t_first_ (r = 0) between (t_before_, r_before_) and (t_after_, r_after_):
     // the vertex of the parabola through the three, in times relative to the peak.
-    const double x0 = t_before_ - t_first_, x2 = t_after_ - t_first_;
-    const double y0 = double(r_before_), y2 = double(r_after_);
+    const Time x0 = t_before_ - t_first_, x2 = t_after_ - t_first_;
+    const Time y0 = Time(r_before_), y2 = Time(r_after_);
     // y = a x^2 + b x through (x0, y0), (0, 0), (x2, y2).
-    const double den = x0 * x2 * (x0 - x2);
-    const double a = (y0 * x2 - y2 * x0) / den;
-    const double b = (y2 * x0 * x0 - y0 * x2 * x2) / den;
-    if (!(a < 0.0) || !std::isfinite(b / a)) return t_first_;
-    const double v = -b / (2.0 * a);
+    const Time den = x0 * x2 * (x0 - x2);
+    const Time a = (y0 * x2 - y2 * x0) / den;
+    const Time b = (y2 * x0 * x0 - y0 * x2 * x2) / den;
+    if (!(a < Time(0)) || !std::isfinite(b / a)) return t_first_;
+    const Time v = -b / (Time(2) * a);
     return t_first_ + std::clamp(v, x0, x2);
   }
 
   S fixed_ = S(0);
-  double stand_time_ = 0.0;
+  Time stand_time_ = Time(0);
   int dir_ = 0;
   S smallest_ = S(0);
   S rel_ = S(0);
   S moved_ = S(0);
-  double t_moved_ = 0.0, t_prev_ = 0.0;
+  Time t_moved_ = Time(0), t_prev_ = Time(0);
   // The current extreme: first and last sample at it, the sample before and the first after.
-  double t_first_ = 0.0, t_last_ = 0.0, t_before_ = 0.0, t_after_ = 0.0;
+  Time t_first_ = Time(0), t_last_ = Time(0), t_before_ = Time(0), t_after_ = Time(0);
   S r_before_ = S(0), r_after_ = S(0);
   bool have_after_ = false;
 };

@@ -27,10 +27,6 @@
 // holds the absolute angle: no cancellation of large numbers in p^2/(p+beta)^2 = v - 2 beta x_1
 // + beta^2 x_2, whatever the angle has grown to, which keeps float accurate on long runs.
 //
-// Timing: t is double (a float clock loses the step length within seconds); h = t_k - t_{k-1} with
-// the rounding of the stamps taken out (signal/step_clock.hpp), so uniform sampling computes the
-// filters' exponentials a handful of times per run instead of at every sample.
-//
 // Coulomb and asymmetric friction (config.hpp) add the channels sign(theta') (held piecewise
 // constant, switched at each reversal's estimated instant: direction.hpp, LagChain::add_step) and,
 // for the asymmetric model, the positive part of the motion. Near a reversal and while the axis
@@ -39,8 +35,15 @@
 // FrictionEstimator<S, MaxBetas, F> is the estimator of one friction model; Estimator<S, MaxBetas>
 // holds the one that Config::friction names (the memory of the largest).
 //
+// Timing: time stamps are of type Time, double by default for every model (a float clock loses the
+// step length within seconds; float is for a target that must); h = t_k - t_{k-1} with the
+// rounding of the stamps taken out (signal/step_clock.hpp), so uniform sampling computes the
+// filters' exponentials a handful of times per run instead of at every sample.
+//
 // Sample {t, theta, torque}; a sample with a non-finite value or a t not after the previous one is
-// rejected (reported in Estimate::status, counted in Estimate::rejected) and the state is kept.
+// rejected (reported in Estimate::status, counted in Estimate::rejected) and the state is kept; a
+// step the estimator refused (Delta or Z not finite) is SampleStatus::out_of_range, counted in
+// Estimate::skipped.
 // All memory is taken at construction; update() allocates nothing and throws nothing.
 #pragma once
 
@@ -64,16 +67,16 @@
 
 namespace dremlib::mechanical {
 
-template <Real S>
+template <Real S, Real Time = double>
 struct Sample {
-  double t = 0.0;   ///< [s]
-  S theta = S(0);   ///< mechanical angle [rad], wrapped to [0, 2 pi) or continuous
-  S torque = S(0);  ///< torque acting on the rotor [N m] (or any unit: j, f, tau_L follow it)
+  Time t = Time(0);  ///< [s]
+  S theta = S(0);    ///< mechanical angle [rad], wrapped to [0, 2 pi) or continuous
+  S torque = S(0);   ///< torque acting on the rotor [N m] (or any unit: j, f, tau_L follow it)
 };
 
-template <Real S>
+template <Real S, Real Time = double>
 struct Estimate {
-  double t = 0.0;
+  Time t = Time(0);
   S j = S(0);           ///< inertia [kg m^2]
   S f = S(0);           ///< viscous friction [N m s] (asymmetric: the mean of f_pos and f_neg)
   S f_pos = S(0);       ///< viscous friction while theta' > 0 (f unless asymmetric)
@@ -97,9 +100,11 @@ struct Estimate {
 using Identified = std::array<bool, 5>;
 
 /// The estimator of one friction model.
-template <Real S, int MaxBetas, Friction F>
+template <Real S, int MaxBetas, Friction F, Real Time = double>
 class FrictionEstimator {
  public:
+  using Sample = mechanical::Sample<S, Time>;
+  using Estimate = mechanical::Estimate<S, Time>;
   static constexpr int Q = parameter_count(F);
   static constexpr int channels = F == Friction::viscous ? 3 : F == Friction::coulomb ? 4 : 5;
   using Config = mechanical::Config<S, MaxBetas>;
@@ -126,10 +131,10 @@ class FrictionEstimator {
     for (int b = 0; b < k_; ++b) chain_[b] = Chain(cfg_.betas[b], holds);
     drem_ = Stage(stage_settings());
     start_after_ = cfg_.drem.start_time(cfg_.betas.smallest());
-    guard_time_ = double(cfg_.reversal_guard / cfg_.betas.smallest());
+    guard_time_ = Time(cfg_.reversal_guard / cfg_.betas.smallest());
     S fastest = cfg_.betas[0];
     for (int b = 1; b < k_; ++b) fastest = std::max(fastest, cfg_.betas[b]);
-    direction_ = Direction<S>(cfg_.direction_hysteresis, double(S(1) / fastest));
+    direction_ = Direction<S, Time>(cfg_.direction_hysteresis, Time(S(1) / fastest));
     phi_.setZero(k_, Q);
     psi_.setZero(k_);
     reset();
@@ -139,11 +144,11 @@ class FrictionEstimator {
   void reset() {
     started_ = false;
     deferred_ = false;
-    origin_ = 0.0;
-    guard_until_ = -std::numeric_limits<double>::infinity();
+    origin_ = Time(0);
+    guard_until_ = -std::numeric_limits<Time>::infinity();
     seen_pos_ = seen_neg_ = false;
     clock_.reset();
-    est_ = Estimate<S>{};
+    est_ = Estimate{};
     if (!problems_.ok()) {
       est_.status = SampleStatus::invalid_config;
       return;
@@ -155,16 +160,16 @@ class FrictionEstimator {
   /// Keeps data out of the estimator until set_origin() (the PMSM model waits for its flux).
   void defer_start() { deferred_ = true; }
   /// The start is counted from t (instead of the first sample).
-  void set_origin(double t) {
+  void set_origin(Time t) {
     deferred_ = false;
     origin_ = t;
   }
 
-  const Estimate<S>& update(const Sample<S>& s) { return update(s, S(-1)); }
+  const Estimate& update(const Sample& s) { return update(s, S(-1)); }
 
   /// The same with the step h of this sample already taken out of the stamps by a StepClock on
   /// the same time stamps (the PMSM model's, so that it is computed once); h <= 0: computed here.
-  const Estimate<S>& update(const Sample<S>& s, S h_given) {
+  const Estimate& update(const Sample& s, S h_given) {
     if (!problems_.ok()) {
       est_.status = SampleStatus::invalid_config;
       return est_;
@@ -176,8 +181,8 @@ class FrictionEstimator {
       start(s);
       return est_;
     }
-    const double dt = s.t - t_prev_;
-    if (!(dt > 0.0)) return reject(SampleStatus::rejected_time);
+    const Time dt = s.t - t_prev_;
+    if (!(dt > Time(0))) return reject(SampleStatus::rejected_time);
     const S h = h_given > S(0) ? h_given : clock_.step(t_prev_, s.t);
 
     // The chain is relative to theta_{k-1}: its input goes from 0 to the increment.
@@ -192,12 +197,12 @@ class FrictionEstimator {
     }
     t_prev_ = s.t;
     form_rows(s.t);
-    drem_.step(phi_, psi_, h);
-    publish(s.t, SampleStatus::accepted);
+    const bool stepped = drem_.step(phi_, psi_, h);
+    publish(s.t, stepped ? SampleStatus::accepted : SampleStatus::out_of_range);
     return est_;
   }
 
-  const Estimate<S>& estimate() const { return est_; }
+  const Estimate& estimate() const { return est_; }
   const Problems& problems() const { return problems_; }
   bool valid() const { return problems_.ok(); }
   const Config& config() const { return cfg_; }
@@ -265,7 +270,7 @@ class FrictionEstimator {
     return s;
   }
 
-  void start(const Sample<S>& s) {
+  void start(const Sample& s) {
     started_ = true;
     t_prev_ = s.t;
     raw_prev_ = s.theta;
@@ -287,7 +292,7 @@ class FrictionEstimator {
 
   // The friction models' step: the direction first (its change enters the sign channel at the
   // estimated instant), then the chain, then the guard.
-  void step_with_friction(const Sample<S>& s, S d, S h) {
+  void step_with_friction(const Sample& s, S d, S h) {
     const int before = direction_.direction();
     const auto change = direction_.next(s.t, d);
     const int now = direction_.direction();
@@ -303,7 +308,7 @@ class FrictionEstimator {
     }
     for (int b = 0; b < k_; ++b) chain_[b].step(v, h);
     if (change.changed) {
-      const S tau = S(std::max(0.0, s.t - change.at));
+      const S tau = S(std::max(Time(0), s.t - change.at));
       for (int b = 0; b < k_; ++b) chain_[b].add_step(sign_ch, S(now - before), tau);
       if (before != 0) ++est_.reversals;
       guard_until_ = std::max(guard_until_, s.t + guard_time_);
@@ -315,7 +320,7 @@ class FrictionEstimator {
     }
   }
 
-  const Estimate<S>& reject(SampleStatus why) {
+  const Estimate& reject(SampleStatus why) {
     ++est_.rejected;
     est_.status = why;
     return est_;
@@ -327,8 +332,8 @@ class FrictionEstimator {
     for (int b = 0; b < k_; ++b) chain_[b].shift(0, c);
   }
 
-  bool active(double t) const { return !deferred_ && t - origin_ >= double(start_after_); }
-  bool guarded(double t) const {
+  bool active(Time t) const { return !deferred_ && t - origin_ >= Time(start_after_); }
+  bool guarded(Time t) const {
     if constexpr (F == Friction::viscous) {
       return false;
     } else {
@@ -336,7 +341,7 @@ class FrictionEstimator {
     }
   }
 
-  void form_rows(double t) {
+  void form_rows(Time t) {
     const bool on = active(t) && !guarded(t);
     const S mu = on ? cfg_.drem.mu : S(0);
     if (active(t) && !on) ++est_.guarded_samples;
@@ -374,7 +379,7 @@ class FrictionEstimator {
     est_.tau_L = th(Q - 1);
   }
 
-  void publish(double t, SampleStatus status) {
+  void publish(Time t, SampleStatus status) {
     est_.t = t;
     est_.status = status;
     publish_theta(drem_.theta());
@@ -392,16 +397,16 @@ class FrictionEstimator {
   Chain chain_[MaxBetas];
   Stage drem_;
   AngleIncrement<S> angle_;
-  Direction<S> direction_;
+  Direction<S, Time> direction_;
   Rows phi_;
   Column psi_;
-  Estimate<S> est_;
+  Estimate est_;
   S start_after_ = S(0);
-  StepClock<S> clock_;
-  double t_prev_ = 0.0;
-  double origin_ = 0.0;
-  double guard_time_ = 0.0;
-  double guard_until_ = 0.0;
+  StepClock<S, Time> clock_;
+  Time t_prev_ = Time(0);
+  Time origin_ = Time(0);
+  Time guard_time_ = Time(0);
+  Time guard_until_ = Time(0);
   S raw_prev_ = S(0);
   bool started_ = false;
   bool deferred_ = false;
@@ -409,12 +414,14 @@ class FrictionEstimator {
 };
 
 /// The estimator of the friction model that Config::friction names.
-template <Real S, int MaxBetas = 4>
+template <Real S, int MaxBetas = 4, Real Time = double>
 class Estimator {
  public:
   using Config = mechanical::Config<S, MaxBetas>;
+  using Sample = mechanical::Sample<S, Time>;
+  using Estimate = mechanical::Estimate<S, Time>;
   template <Friction F>
-  using Of = FrictionEstimator<S, MaxBetas, F>;
+  using Of = FrictionEstimator<S, MaxBetas, F, Time>;
 
   explicit Estimator(const Config& cfg = Config{}, const Keys& keys = Keys{}) {
     switch (cfg.friction) {
@@ -436,11 +443,11 @@ class Estimator {
   void defer_start() {
     visit([](auto& m) { m.defer_start(); });
   }
-  void set_origin(double t) {
+  void set_origin(Time t) {
     visit([t](auto& m) { m.set_origin(t); });
   }
-  const Estimate<S>& update(const Sample<S>& s) { return update(s, S(-1)); }
-  const Estimate<S>& update(const Sample<S>& s, S h_given) {
+  const Estimate& update(const Sample& s) { return update(s, S(-1)); }
+  const Estimate& update(const Sample& s, S h_given) {
     switch (model_.index()) {
       case 1:
         return std::get_if<1>(&model_)->update(s, h_given);
@@ -451,8 +458,8 @@ class Estimator {
     }
   }
 
-  const Estimate<S>& estimate() const {
-    return visit([](const auto& m) -> const Estimate<S>& { return m.estimate(); });
+  const Estimate& estimate() const {
+    return visit([](const auto& m) -> const Estimate& { return m.estimate(); });
   }
   const Problems& problems() const {
     return visit([](const auto& m) -> const Problems& { return m.problems(); });
