@@ -44,6 +44,12 @@ BENCHMARK(run_model<dremlib::bench::TimevaryingUpdate<double, false>>)
 BENCHMARK(run_model<dremlib::bench::MechanicalUpdate<double>>)->Name("mechanical_update/double");
 BENCHMARK(run_model<dremlib::bench::MechanicalUpdate<double, false>>)
     ->Name("mechanical_update_defaults/double");
+BENCHMARK(run_model<dremlib::bench::AxisUpdate<double, dremlib::mechanical::Friction::viscous>>)
+    ->Name("mechanical_update_viscous_axis/double");
+BENCHMARK(run_model<dremlib::bench::AxisUpdate<double, dremlib::mechanical::Friction::coulomb>>)
+    ->Name("mechanical_update_coulomb/double");
+BENCHMARK(run_model<dremlib::bench::AxisUpdate<double, dremlib::mechanical::Friction::asymmetric>>)
+    ->Name("mechanical_update_asymmetric/double");
 
 // Cost per sample against the length of the record already run (state.range(0) samples).
 template <typename S>

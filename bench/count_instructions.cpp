@@ -24,6 +24,7 @@ int run_model(long n) {
   return 0;
 }
 using namespace dremlib::bench;
+using dremlib::mechanical::Friction;
 struct Entry {
   const char* name;
   int (*run)(long);
@@ -43,6 +44,9 @@ constexpr Entry kWorkloads[] = {
     {"timevarying_update_defaults/double", run_model<TimevaryingUpdate<double, false>>},
     {"mechanical_update/double", run_model<MechanicalUpdate<double>>},
     {"mechanical_update_defaults/double", run_model<MechanicalUpdate<double, false>>},
+    {"mechanical_update_viscous_axis/double", run_model<AxisUpdate<double, Friction::viscous>>},
+    {"mechanical_update_coulomb/double", run_model<AxisUpdate<double, Friction::coulomb>>},
+    {"mechanical_update_asymmetric/double", run_model<AxisUpdate<double, Friction::asymmetric>>},
 };
 }  // namespace
 

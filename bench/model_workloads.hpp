@@ -20,6 +20,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <numbers>
 #include <type_traits>
 #include <vector>
 
@@ -27,6 +28,7 @@
 #include "drem/models/mechanical/estimator.hpp"
 #include "drem/models/pmsm/pmsm.hpp"
 #include "drem/models/timevarying/estimator.hpp"
+#include "drem/sim/axis.hpp"
 #include "drem/sim/chirp.hpp"
 #include "drem/sim/nomoto.hpp"
 #include "drem/sim/pmsm_drive.hpp"
@@ -134,6 +136,47 @@ class MechanicalUpdate {
   S value() const { return est_.estimate().j; }
 
  private:
+  mechanical::Estimator<S> est_;
+  Replay<mechanical::Sample<S>> replay_;
+};
+
+/// mechanical_update_FRICTION: the mechanical model with its defaults (Config{}) and one friction
+/// model on a simulated axis that reverses about 2.6 times a second (sim/axis.hpp: j = 2e-4,
+/// f = 1.2e-3, f_c = 0.02, tau_L = 0.008; the torque of tests/models/mechanical/test_friction.cpp)
+/// at 1 kHz: warm-up over [0, 10) s, replay of [10, 20) s. The viscous model on the same samples
+/// is the reference of the friction models' cost.
+template <typename S, mechanical::Friction F>
+class AxisUpdate {
+ public:
+  AxisUpdate() : est_(config()) {
+    const auto rec = sim::simulate_axis(
+        {},
+        [](double t) {
+          return 0.008 + 0.1 * std::sin(2 * std::numbers::pi * 1.1 * t) +
+                 0.03 * std::sin(2 * std::numbers::pi * 3.7 * t + 1.0);
+        },
+        1e3, 20.0 - 1e-3);
+    std::vector<mechanical::Sample<S>> window;
+    for (const auto& r : rec) {
+      const mechanical::Sample<S> s{r.t, S(r.theta), S(r.torque)};
+      if (r.t < 10.0 - 0.5e-3) {
+        est_.update(s);
+      } else {
+        window.push_back(s);
+      }
+    }
+    const double period = static_cast<double>(window.size()) / 1e3;
+    replay_ = Replay<mechanical::Sample<S>>(std::move(window), period);
+  }
+  void step() { est_.update(replay_.next()); }
+  S value() const { return est_.estimate().j; }
+
+ private:
+  static mechanical::Config<S> config() {
+    mechanical::Config<S> c;
+    c.friction = F;
+    return c;
+  }
   mechanical::Estimator<S> est_;
   Replay<mechanical::Sample<S>> replay_;
 };

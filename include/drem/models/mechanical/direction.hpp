@@ -22,7 +22,7 @@
 
 namespace dremlib::mechanical {
 
-template <Real S, Real Time = Time>
+template <Real S, Real Time = double>
 class Direction {
  public:
   /// What next() found.
