@@ -84,8 +84,7 @@ class FiniteTime {
   void reset() {
     const Eigen::Index q = cfg_.generator.dim();
     meter_ = ExcitationMeter<S>(cfg_.scaling);
-    xi_.setZero(q);
-    xi_lo_.setZero(q);
+    xi_.set(Vec::Zero(q));
     w_.setOnes(q);
     one_minus_w_.setZero(q);
     prior_ = cfg_.theta0;
@@ -104,7 +103,7 @@ class FiniteTime {
         h_ = h;
         cfg_.generator.transition(h, e_);
       }
-      // xi <- e^{G h} (xi + xi_lo) (the compensated sum enters the generator whole), prior <-
+      // xi <- e^{G h} xi (the compensated sum enters the generator whole), prior <-
       // e^{G h} prior. e^{G h} is block diagonal, one block per generator block: the products
       // are taken block by block.
       const auto& gen = cfg_.generator;
@@ -112,7 +111,7 @@ class FiniteTime {
         const int o = gen.block(k).offset, d = gen.block(k).dim;
         S x[max_block], p[max_block];
         for (int j = 0; j < d; ++j) {
-          x[j] = xi_(o + j) + xi_lo_(o + j);
+          x[j] = xi_.sum_at(o + j);
           p[j] = prior_(o + j);
         }
         for (int i = 0; i < d; ++i) {
@@ -121,30 +120,30 @@ class FiniteTime {
             sx += e_(o + i, o + j) * x[j];
             sp += e_(o + i, o + j) * p[j];
           }
-          xi_(o + i) = sx;
-          xi_lo_(o + i) = S(0);
+          xi_.set_at(o + i, sx);
           prior_(o + i) = sp;
         }
       }
     }
     ScalarStep<S> st;
-    for (Eigen::Index i = 0; i < xi_.size(); ++i) {
+    const Vec& xi = xi_.value();
+    for (Eigen::Index i = 0; i < xi.size(); ++i) {
       if (i == 0 || cfg_.gamma(i) != cfg_.gamma(i - 1))
         st = exact_step(cfg_.gamma(i), delta, scale, h);
-      // xi <- c xi + b Z as the increment b Z - (1 - c) xi added compensated into xi + xi_lo:
-      // a slow gain (k h ~ 1e-3) would otherwise stall xi within eps / (k h) of its value.
-      compensated_add(xi_(i), xi_lo_(i), st.b * z(i) - st.one_minus_c * xi_(i));
+      // xi <- c xi + b Z as the increment b Z - (1 - c) xi added to the compensated xi: a slow
+      // gain (k h ~ 1e-3) would otherwise stall xi within eps / (k h) of its value.
+      xi_.add_at(i, st.b * z(i) - st.one_minus_c * xi(i));
       // 1 - w is carried by the same recursion as xi / theta, m <- c m + (1 - c) with 1 - c
       // accurate, so that xi / (1 - w) stays exact in float even when each step moves w by
       // less than its rounding (1 - w formed from the product of rounded c's does not).
       one_minus_w_(i) = st.c * one_minus_w_(i) + st.one_minus_c;
       w_(i) *= st.c;
     }
-    for (Eigen::Index i = 0; i < xi_.size(); ++i) {
+    for (Eigen::Index i = 0; i < xi.size(); ++i) {
       if (w_(i) < cfg_.rho) {
-        theta_(i) = xi_(i) / one_minus_w_(i);
+        theta_(i) = xi(i) / one_minus_w_(i);
       } else if (cfg_.rho < S(1)) {
-        theta_(i) = (xi_(i) + (w_(i) - cfg_.rho) * prior_(i)) / (S(1) - cfg_.rho);
+        theta_(i) = (xi(i) + (w_(i) - cfg_.rho) * prior_(i)) / (S(1) - cfg_.rho);
       } else {
         theta_(i) = prior_(i);  // rho = 1 and nothing learned yet (w = 1)
       }
@@ -155,7 +154,7 @@ class FiniteTime {
   /// The estimate (exact once converged(), a blend from the prior before).
   const Vec& theta() const { return theta_; }
   /// xi = (1 - w) theta, the state the exactness rests on.
-  const Vec& xi() const { return xi_; }
+  const Vec& xi() const { return xi_.value(); }
   const Vec& w() const { return w_; }
   /// 1 - w, accumulated by xi's own recursion (no cancellation).
   const Vec& one_minus_w() const { return one_minus_w_; }
@@ -181,7 +180,8 @@ class FiniteTime {
   ExcitationMeter<S> meter_;
   S h_ = S(-1);
   Square e_;
-  Vec xi_, xi_lo_, w_, one_minus_w_, prior_, theta_;
+  Compensated<Vec> xi_;
+  Vec w_, one_minus_w_, prior_, theta_;
 };
 
 }  // namespace dremlib

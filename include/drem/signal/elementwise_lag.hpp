@@ -21,29 +21,22 @@ class ElementwiseLag {
  public:
   using Value = Matrix<S, R, C, MaxR, MaxC>;
 
-  ElementwiseLag() {
-    hi_.setZero();
-    lo_.setZero();
-    v_.setZero();
-  }
+  ElementwiseLag() { v_.setZero(); }
   /// a >= 0 and b finite (DREM_ASSERT in debug builds).
   ElementwiseLag(S a, S b, Hold hold, Eigen::Index rows = R, Eigen::Index cols = C)
       : a_(a), b_(b), hold_(hold) {
     DREM_ASSERT(std::isfinite(a) && a >= S(0) && std::isfinite(b));
-    hi_.setZero(rows, cols);
-    lo_.setZero(rows, cols);
+    x_.set(Value::Zero(rows, cols));
     v_.setZero(rows, cols);
   }
 
   /// Zero state; v0 is the input at the first sample.
   void reset(const Value& v0) {
-    hi_.setZero(v0.rows(), v0.cols());
-    lo_.setZero(v0.rows(), v0.cols());
+    x_.set(Value::Zero(v0.rows(), v0.cols()));
     v_ = v0;
   }
   void reset(const Value& x0, const Value& v0) {
-    hi_ = x0;
-    lo_.setZero(x0.rows(), x0.cols());
+    x_.set(x0);
     v_ = v0;
   }
 
@@ -55,19 +48,18 @@ class ElementwiseLag {
       decay_m1_ = std::expm1(-a_ * h);
     }
     // One pass over the entries: the increment, its compensated add, the new input.
-    S* x = hi_.data();
-    S* lo = lo_.data();
     S* vp = v_.data();
     const S* vn = v.data();
     const S d = decay_m1_, now = c_.now, next = c_.next;
-    for (Eigen::Index i = 0; i < hi_.size(); ++i) {
-      compensated_add(x[i], lo[i], d * x[i] + now * vp[i] + next * vn[i]);
+    x_.add_each([=](Eigen::Index i, S x) {
+      const S inc = d * x + now * vp[i] + next * vn[i];
       vp[i] = vn[i];
-    }
-    return hi_;
+      return inc;
+    });
+    return x_.value();
   }
 
-  const Value& value() const { return hi_; }
+  const Value& value() const { return x_.value(); }
   const Value& input() const { return v_; }
 
  private:
@@ -76,7 +68,7 @@ class ElementwiseLag {
   S h_ = S(-1);
   LagStep<S> c_;
   S decay_m1_ = S(0);
-  Value hi_, lo_;  // the state as a compensated sum hi + lo (compensated.hpp)
+  Compensated<Value> x_;
   Value v_;
 };
 

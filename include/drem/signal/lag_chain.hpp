@@ -11,8 +11,8 @@
 // several signals filtered by the same l), each channel with its own hold: one exponential of the
 // augmented system gives the coefficients of both holds (discretization.hpp), and each channel
 // takes the column of its hold. Filters start from zero state unless reset() says otherwise. States
-// are stepped in increment form into a compensated sum (see state_space_filter.hpp), so float keeps
-// the filters' gains at high sampling rates.
+// are stepped in increment form into a compensated sum (compensated.hpp), so float keeps the
+// filters' gains at high sampling rates.
 #pragma once
 
 #include <array>

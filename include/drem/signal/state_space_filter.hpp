@@ -6,8 +6,8 @@
 // (A = -l I - G^T).
 //
 // Each step adds the increment D x_k + Gnow v_k + Gnext v_{k+1} (D = e^{A h} - I) to a compensated
-// state (compensated.hpp), so neither the coefficients nor the state lose accuracy
-// when the filter is slow against the sampling rate, in double or in float.
+// state (compensated.hpp), so neither the coefficients nor the state lose accuracy when the filter
+// is slow against the sampling rate, in double or in float.
 //
 // The increment is one product of the coefficient rows [D | Gnow | Gnext] with the stacked
 // sources [x_k; v_k; v_{k+1}], kept contiguous in fixed-size storage. Whenever the coefficients
@@ -61,11 +61,9 @@ class StateSpaceFilter {
 
   /// Sets x(t_0) = x0 and the input at t_0.
   void reset(const State& x0, const Input& v0) {
-    for (int i = 0; i < n_; ++i) {
-      src_[static_cast<std::size_t>(i)] = x0(i);
-      lo_[static_cast<std::size_t>(i)] = S(0);
-    }
-    for (int j = 0; j < m_; ++j) src_[static_cast<std::size_t>(slot(prev_) + j)] = v0(j);
+    for (int i = 0; i < n_; ++i) src_.set_at(i, x0(i));
+    S* in = src_.data() + slot(prev_);
+    for (int j = 0; j < m_; ++j) in[j] = v0(j);
   }
 
   /// Advances from t_k to t_k + h, with v the input at t_k + h.
@@ -96,9 +94,7 @@ class StateSpaceFilter {
         increments<0>(col, inc.data());
         break;
     }
-    for (int i = 0; i < n; ++i) {
-      compensated_add(src[i], lo_[static_cast<std::size_t>(i)], inc[static_cast<std::size_t>(i)]);
-    }
+    src_.add_each(n, [&](Eigen::Index i, S) { return inc[static_cast<std::size_t>(i)]; });
     prev_ = next;  // v_{k+1} stays where it is and is v_k of the next step
     return state();
   }
@@ -183,10 +179,10 @@ class StateSpaceFilter {
   int n_ = 0, m_ = 0;
   int prev_ = 0;  // the input slot holding v_k
   int width_ = 2, nonzeros_ = 0;
-  // x_k (the high part of the compensated state), the two input slots (v_k, v_{k+1}), and a
-  // zero that padding entries point to.
-  std::array<S, max_sources + 1> src_{};
-  std::array<S, MaxN> lo_{};  // the low part of the compensated state
+  // The sources of one gather: x_k (the compensated state), the two input slots (v_k, v_{k+1})
+  // and a zero that padding entries point to. Only the first n entries are ever added to; the
+  // others are written through data() and keep a zero low part.
+  Compensated<Eigen::Matrix<S, max_sources + 1, 1>> src_;
   // The nonzeros of [D | Gnow | Gnext], width_ a row (row i from i * width_), and their columns
   // in src_ when v_k is in slot 0 and when it is in slot 1.
   static constexpr int max_width = max_sources > 8 ? max_sources : 8;
