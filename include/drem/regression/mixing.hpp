@@ -23,6 +23,7 @@
 #pragma once
 
 #include <cmath>
+#include <type_traits>
 
 #include <Eigen/LU>
 #include <Eigen/SVD>
@@ -172,62 +173,47 @@ void adjugate_by(const Eigen::MatrixBase<D>& m, R& r) {
   }
 }
 
-}  // namespace detail
+/// Calls f(std::integral_constant<int, F>{}) with F = formula(q), the one list of the sizes that
+/// have their own formula (q = 0 gives F = 0). For a compile-time size (Rows) the formula is
+/// chosen at compile time, so the formulas of other sizes (the SVD above all, the costliest
+/// template of the library to compile) are not instantiated; for a runtime size, by a switch on q.
+template <int Rows, typename F>
+decltype(auto) with_formula(Eigen::Index q, F&& f) {
+  if constexpr (Rows != Eigen::Dynamic) {
+    return f(std::integral_constant<int, formula(Rows)>{});
+  } else {
+    switch (q) {
+      case 0:
+        return f(std::integral_constant<int, 0>{});
+      case 1:
+        return f(std::integral_constant<int, 1>{});
+      case 2:
+        return f(std::integral_constant<int, 2>{});
+      case 3:
+        return f(std::integral_constant<int, 3>{});
+      case 4:
+        return f(std::integral_constant<int, 4>{});
+      default:
+        return f(std::integral_constant<int, 5>{});
+    }
+  }
+}
 
-// For a compile-time size the formula is chosen at compile time, so the formulas of other sizes
-// (the SVD above all, the costliest template of the library to compile) are not instantiated;
-// for a runtime size, by a switch on q.
+}  // namespace detail
 
 /// det(M) by closed forms for q <= 4, by the SVD beyond.
 template <typename D>
 typename D::Scalar determinant(const Eigen::MatrixBase<D>& m) {
-  if constexpr (D::RowsAtCompileTime != Eigen::Dynamic) {
-    return detail::determinant_by<detail::formula(D::RowsAtCompileTime)>(m);
-  } else {
-    switch (m.rows()) {
-      case 0:
-        return detail::determinant_by<0>(m);
-      case 1:
-        return detail::determinant_by<1>(m);
-      case 2:
-        return detail::determinant_by<2>(m);
-      case 3:
-        return detail::determinant_by<3>(m);
-      case 4:
-        return detail::determinant_by<4>(m);
-      default:
-        return detail::determinant_by<5>(m);
-    }
-  }
+  return detail::with_formula<D::RowsAtCompileTime>(
+      m.rows(), [&](auto f) { return detail::determinant_by<decltype(f)::value>(m); });
 }
 
 /// adj(M), the transpose of the cofactor matrix; adj(M) M = M adj(M) = det(M) I.
 template <typename D>
 typename D::PlainObject adjugate(const Eigen::MatrixBase<D>& m) {
   typename D::PlainObject r(m.rows(), m.cols());
-  if constexpr (D::RowsAtCompileTime != Eigen::Dynamic) {
-    detail::adjugate_by<detail::formula(D::RowsAtCompileTime)>(m, r);
-  } else {
-    switch (m.rows()) {
-      case 0:
-        break;
-      case 1:
-        detail::adjugate_by<1>(m, r);
-        break;
-      case 2:
-        detail::adjugate_by<2>(m, r);
-        break;
-      case 3:
-        detail::adjugate_by<3>(m, r);
-        break;
-      case 4:
-        detail::adjugate_by<4>(m, r);
-        break;
-      default:
-        detail::adjugate_by<5>(m, r);
-        break;
-    }
-  }
+  detail::with_formula<D::RowsAtCompileTime>(
+      m.rows(), [&](auto f) { detail::adjugate_by<decltype(f)::value>(m, r); });
   return r;
 }
 
@@ -304,20 +290,17 @@ template <typename DM, typename DN, typename DZ>
 typename DM::Scalar mix_into(const Eigen::MatrixBase<DM>& m, const Eigen::MatrixBase<DN>& n,
                              Eigen::MatrixBase<DZ>& z) {
   if constexpr (DM::RowsAtCompileTime == Eigen::Dynamic) {
-    switch (m.rows()) {
-      case 1:
-        return detail::mix_as_fixed<1>(m, n, z);
-      case 2:
-        return detail::mix_as_fixed<2>(m, n, z);
-      case 3:
-        return detail::mix_as_fixed<3>(m, n, z);
-      case 4:
-        return detail::mix_as_fixed<4>(m, n, z);
-      default:
-        break;
-    }
+    return detail::with_formula<Eigen::Dynamic>(m.rows(), [&](auto f) {
+      constexpr int F = decltype(f)::value;
+      if constexpr (F >= 1 && F <= 4) {
+        return detail::mix_as_fixed<F>(m, n, z);
+      } else {
+        return detail::mix_same_size(m, n, z);
+      }
+    });
+  } else {
+    return detail::mix_same_size(m, n, z);
   }
-  return detail::mix_same_size(m, n, z);
 }
 
 /// Mixing: Delta = det(M), Z = adj(M) N.
