@@ -9,3 +9,17 @@ set_target_properties(drem_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CUR
 add_executable(drem_count EXCLUDE_FROM_ALL count_instructions.cpp)
 target_link_libraries(drem_count PRIVATE drem::drem drem::sim drem_warnings)
 set_target_properties(drem_count PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+# The full and the packed Kreisselmeier extension with their mixing (extension_workloads.hpp), apart
+# from the model workloads so as not to change how those are inlined: `bench/callgrind.sh
+# build/release 20000 drem_count_extension`, and its benchmarks in drem_bench_extension.
+add_executable(drem_count_extension EXCLUDE_FROM_ALL count_instructions.cpp)
+target_compile_definitions(drem_count_extension PRIVATE DREM_COUNT_EXTENSION)
+target_link_libraries(drem_count_extension PRIVATE drem::drem drem_warnings)
+set_target_properties(drem_count_extension PROPERTIES RUNTIME_OUTPUT_DIRECTORY
+                                                      ${CMAKE_CURRENT_BINARY_DIR})
+add_executable(drem_bench_extension EXCLUDE_FROM_ALL bench_extension.cpp)
+target_link_libraries(drem_bench_extension PRIVATE drem::drem drem_warnings
+                                                   benchmark::benchmark_main)
+set_target_properties(drem_bench_extension PROPERTIES RUNTIME_OUTPUT_DIRECTORY
+                                                      ${CMAKE_CURRENT_BINARY_DIR})

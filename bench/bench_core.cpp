@@ -2,6 +2,7 @@
 #include <benchmark/benchmark.h>
 
 #include "model_workloads.hpp"
+#include "run_model.hpp"
 #include "workloads.hpp"
 
 namespace {
@@ -18,15 +19,7 @@ void run(benchmark::State& state) {
 BENCHMARK(run<dremlib::bench::GenericDremP3<double>>)->Name("generic_drem_p3/double");
 BENCHMARK(run<dremlib::bench::GenericDremP3<float>>)->Name("generic_drem_p3/float");
 
-template <typename W>
-void run_model(benchmark::State& state) {
-  W w;
-  for (auto _ : state) {
-    w.step();
-    benchmark::DoNotOptimize(w.value());
-  }
-  state.SetItemsProcessed(state.iterations());
-}
+using dremlib::bench::run_model;
 BENCHMARK(run_model<dremlib::bench::PmsmUpdate<double>>)->Name("pmsm_update/double");
 BENCHMARK(run_model<dremlib::bench::PmsmUpdate<float>>)->Name("pmsm_update/float");
 BENCHMARK(run_model<dremlib::bench::PmsmUpdate<double, false>>)

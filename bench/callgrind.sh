@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # Instructions per update of each workload, from callgrind (repeatable on a loaded machine):
-# (Ir of N updates - Ir of 0 updates) / N. usage: bench/callgrind.sh [BUILD_DIR] [N]
+# (Ir of N updates - Ir of 0 updates) / N. usage: bench/callgrind.sh [BUILD_DIR] [N] [BINARY]
+# (BINARY: drem_count, the model workloads, or drem_count_extension, bench/CMakeLists.txt)
 set -euo pipefail
 build=${1:-build/release}
 n=${2:-20000}
-count="$build/bench/drem_count"
-cmake --build "$build" --target drem_count > /dev/null
+bin=${3:-drem_count}
+count="$build/bench/$bin"
+cmake --build "$build" --target "$bin" > /dev/null
 ir() {
   valgrind --tool=callgrind --callgrind-out-file=/dev/null "$count" "$1" "$2" 2>&1 |
     sed -n 's/.*Collected : *\([0-9]*\).*/\1/p'

@@ -5,8 +5,12 @@
 #include <cstdlib>
 #include <cstring>
 
+#ifdef DREM_COUNT_EXTENSION
+#include "extension_workloads.hpp"
+#else
 #include "model_workloads.hpp"
 #include "workloads.hpp"
+#endif
 
 namespace {
 template <typename W>
@@ -29,6 +33,20 @@ struct Entry {
   int (*run)(long);
 };
 constexpr Entry kWorkloads[] = {
+#ifdef DREM_COUNT_EXTENSION
+    {"extension_mix/q3/full/double", run_model<ExtensionMix<double, 3, false>>},
+    {"extension_mix/q3/packed/double", run_model<ExtensionMix<double, 3, true>>},
+    {"extension_mix/q3/full/float", run_model<ExtensionMix<float, 3, false>>},
+    {"extension_mix/q3/packed/float", run_model<ExtensionMix<float, 3, true>>},
+    {"extension_mix/q4/full/double", run_model<ExtensionMix<double, 4, false>>},
+    {"extension_mix/q4/packed/double", run_model<ExtensionMix<double, 4, true>>},
+    {"extension_mix/q4/full/float", run_model<ExtensionMix<float, 4, false>>},
+    {"extension_mix/q4/packed/float", run_model<ExtensionMix<float, 4, true>>},
+    {"extension_mix/q5/full/double", run_model<ExtensionMix<double, 5, false>>},
+    {"extension_mix/q5/packed/double", run_model<ExtensionMix<double, 5, true>>},
+    {"extension_mix/q5/full/float", run_model<ExtensionMix<float, 5, false>>},
+    {"extension_mix/q5/packed/float", run_model<ExtensionMix<float, 5, true>>},
+#else
     {"generic_drem_p3/double", run<GenericDremP3<double>>},
     {"generic_drem_p3/float", run<GenericDremP3<float>>},
     {"pmsm_update/double", run_model<PmsmUpdate<double>>},
@@ -43,6 +61,7 @@ constexpr Entry kWorkloads[] = {
     {"timevarying_update_defaults/double", run_model<TimevaryingUpdate<double, false>>},
     {"mechanical_update/double", run_model<MechanicalUpdate<double>>},
     {"mechanical_update_defaults/double", run_model<MechanicalUpdate<double, false>>},
+#endif
 };
 }  // namespace
 

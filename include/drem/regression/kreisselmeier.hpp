@@ -9,10 +9,25 @@
 // samples and each entry is filtered by 1/(p+a) exactly (elementwise_lag.hpp). Because the filter
 // and the hold are linear and the same for both, Psi_k theta = N_k holds exactly at every sample
 // whenever Y_k = Phi_k theta holds at the samples: the extension itself adds no error.
-// All q (q + 1) entries are filtered although Psi is symmetric: filtering only the q (q + 3) / 2
-// distinct ones takes fewer instructions but runs slower (docs/performance.md), probably because
-// the products are then stored entry by entry and loaded back in pairs by the vectorised filter,
-// which defeats store-to-load forwarding (no hardware counters here to confirm it).
+//
+// Two forms of the same filter. Kreisselmeier filters all q (q + 1) entries and hands out the
+// full (Psi, N) for mix(); PackedKreisselmeier filters only the q (q + 3) / 2 distinct ones (Psi is
+// symmetric: the same numbers), packed as Psi's lower triangle by columns and then N, and for
+// q = 3 mix_symmetric() (mixing.hpp) mixes them with each distinct cofactor formed once. Which is
+// faster depends on q. Extension and mixing per sample (bench/extension_workloads.hpp), packed
+// against full: instructions from `bench/callgrind.sh build/release 20000 drem_count_extension`,
+// time ratio (CPU time, medians) from one run of `build/release/bench/drem_bench_extension
+// --benchmark_min_time=0.3 --benchmark_repetitions=3 --benchmark_report_aggregates_only=true` on
+// a shared 2-core AMD EPYC VM (family 26 model 2, g++ 12 -O3, other builds running beside it):
+//   q = 3, double: 265 against 276 instructions, time 0.59 (15.3 against 26.0 ns CPU)
+//   q = 3, float:  263 against 261,               time 0.69 (15.3 against 22.3)
+//   q = 4, double: 494 against 553,               time 1.26 (40.1 against 31.8)
+//   q = 4, float:  429 against 416,               time 1.41 (36.8 against 26.1)
+//   q = 5, double and float: within 1 % in both (the SVD of the mixing takes nearly all of it).
+// So q = 3 (chirp) takes the packed form and the other sizes the full one. At q = 4 the packed
+// form, unpacked for mix(), runs slower on as many or fewer instructions, probably because its
+// products are stored entry by entry and loaded back in pairs by the vectorised filter, which
+// defeats store-to-load forwarding (no hardware counters on this VM to confirm it).
 #pragma once
 
 #include <cmath>
@@ -86,6 +101,74 @@ class Kreisselmeier {
   Eigen::Index q_ = Q;
   Augmented products_;
   Square out_;
+};
+
+/// Kreisselmeier's extension of a one-row regression y = m^T theta with only the q (q + 3) / 2
+/// distinct entries of [Psi | N] filtered (see the header): value() is (Psi's lower triangle by
+/// columns, N), for q = 3 (Psi00, Psi10, Psi20, Psi11, Psi21, Psi22, N0, N1, N2).
+template <Real S, int Q>
+class PackedKreisselmeier {
+ public:
+  static constexpr int size = Q * (Q + 3) / 2;
+  using Packed = Vector<S, size>;
+  using Vec = Vector<S, Q>;
+  using Square = Matrix<S, Q, Q>;
+
+  PackedKreisselmeier() = default;
+  /// a >= 0 is the forgetting rate.
+  explicit PackedKreisselmeier(S a, Hold hold = Hold::first_order) : lag_(a, S(1), hold) {}
+
+  /// The products of the first sample (m, y); the extension starts from zero.
+  void reset(const Vec& m, S y) {
+    form(m, y);
+    lag_.reset(products_);
+  }
+  /// Restarts from the extension e (packed) with the held sample (m, y), as after a change of
+  /// coordinates.
+  void reset(const Packed& e, const Vec& m, S y) {
+    form(m, y);
+    lag_.reset(e, products_);
+  }
+
+  /// Advances by h to the sample (m, y) and returns the packed extension.
+  const Packed& step(const Vec& m, S y, S h) {
+    form(m, y);
+    return lag_.step(products_, h);
+  }
+
+  const Packed& value() const { return lag_.value(); }
+  /// Psi of the packed entries e.
+  static Square psi(const Packed& e) {
+    Square p;
+    int k = 0;
+    for (int j = 0; j < Q; ++j) {
+      for (int i = j; i < Q; ++i, ++k) p(i, j) = p(j, i) = e(k);
+    }
+    return p;
+  }
+  /// The packed entries of a symmetric Psi (its lower triangle) and N.
+  template <typename DP, typename DN>
+  static Packed pack(const Eigen::MatrixBase<DP>& psi, const Eigen::MatrixBase<DN>& n) {
+    Packed e;
+    int k = 0;
+    for (int j = 0; j < Q; ++j) {
+      for (int i = j; i < Q; ++i) e(k++) = psi(i, j);
+    }
+    for (int i = 0; i < Q; ++i) e(k++) = n(i);
+    return e;
+  }
+
+ private:
+  void form(const Vec& m, S y) {
+    int k = 0;
+    for (int j = 0; j < Q; ++j) {
+      for (int i = j; i < Q; ++i) products_(k++) = m(i) * m(j);
+    }
+    for (int i = 0; i < Q; ++i) products_(k++) = m(i) * y;
+  }
+
+  ElementwiseLag<S, size, 1> lag_;
+  Packed products_ = Packed::Zero();
 };
 
 }  // namespace dremlib

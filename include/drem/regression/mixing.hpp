@@ -314,6 +314,27 @@ auto mix(const Eigen::MatrixBase<DM>& m, const Eigen::MatrixBase<DN>& n) {
   return out;
 }
 
+/// Mixing of a symmetric 3 x 3 Psi given by its distinct entries (PackedKreisselmeier's order:
+/// e = (Psi00, Psi10, Psi20, Psi11, Psi21, Psi22, N0, N1, N2)): the closed-form cofactors with
+/// each of the 6 distinct ones formed once. Returns Delta = det Psi and sets z = adj(Psi) N.
+template <typename DE, typename DZ>
+typename DE::Scalar mix_symmetric(const Eigen::MatrixBase<DE>& e, Eigen::MatrixBase<DZ>& z) {
+  static_assert(DE::SizeAtCompileTime == 9, "the 6 + 3 distinct entries of a symmetric 3 x 3");
+  using S = typename DE::Scalar;
+  const S p00 = e(0), p10 = e(1), p20 = e(2), p11 = e(3), p21 = e(4), p22 = e(5);
+  const S c00 = p11 * p22 - p21 * p21;
+  const S c10 = p21 * p20 - p10 * p22;
+  const S c20 = p10 * p21 - p11 * p20;
+  const S c11 = p00 * p22 - p20 * p20;
+  const S c21 = p20 * p10 - p00 * p21;
+  const S c22 = p00 * p11 - p10 * p10;
+  const S n0 = e(6), n1 = e(7), n2 = e(8);
+  z(0) = c00 * n0 + c10 * n1 + c20 * n2;
+  z(1) = c10 * n0 + c11 * n1 + c21 * n2;
+  z(2) = c20 * n0 + c21 * n1 + c22 * n2;
+  return c00 * p00 + c10 * p10 + c20 * p20;  // first column's Laplace expansion
+}
+
 /// Equilibrated mixing: mix(D M D, D N) with D = diag(M_ii^{-1/2}) (1 where M_ii is not finite
 /// and > 0), and Z mapped back by D: Delta = det M / prod M_ii, Z = Delta theta.
 template <typename DM, typename DN>

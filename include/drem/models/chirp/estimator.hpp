@@ -7,9 +7,10 @@
 //   Kreisselmeier   [Psi | N]' = -a [Psi | N] + [m m^T | m y]  (eq. 13), first-order hold on the
 //                   products, exact per step (so Psi theta = N holds exactly whenever y = m^T theta
 //                   holds at the samples: the accuracy is all in m); only the 6 + 3 distinct
-//                   entries are filtered (Psi is symmetric: the same numbers, Packed)
-//   mix             Delta = det Psi, Z = adj(Psi) N = Delta theta~  (eq. 14), the cofactors of
-//                   mixing.hpp with the 6 distinct ones of a symmetric Psi formed once
+//                   entries are filtered (Psi is symmetric: the same numbers, PackedKreisselmeier)
+//   mix             Delta = det Psi, Z = adj(Psi) N = Delta theta~  (eq. 14), mix_symmetric() of
+//                   mixing.hpp: the cofactors with the 6 distinct ones of a symmetric Psi formed
+//                   once
 //   Gradient        th_i <- c th_i + (1 - c) Z_i / Delta, c = exp(-gamma_i Delta^2 h)  (eq. 15)
 //   recovery        x'(t_a) = T^T th (the scaled state at the anchor, regressor.hpp), moved to
 //                   the newest sample, x = x(t_k) = Phi' x'(t_a) (scaled), then w0 = sqrt|x3|
@@ -63,8 +64,8 @@
 #include "drem/estimator/gradient.hpp"
 #include "drem/models/chirp/config.hpp"
 #include "drem/models/chirp/regressor.hpp"
+#include "drem/regression/kreisselmeier.hpp"
 #include "drem/regression/mixing.hpp"
-#include "drem/signal/elementwise_lag.hpp"
 #include "drem/signal/fast_math.hpp"
 #include "drem/signal/step_clock.hpp"
 
@@ -134,8 +135,8 @@ class Estimator {
   using Mat3 = Matrix<S, 3, 3>;
   using Augmented = Matrix<S, 3, 4>;  // [Psi | N]
   /// The 6 + 3 distinct entries of [Psi | N] (Psi is symmetric), as the extension filters them:
-  /// (Psi00, Psi10, Psi20, Psi11, Psi21, Psi22, N0, N1, N2).
-  using Packed = Vector<S, 9>;
+  /// (Psi00, Psi10, Psi20, Psi11, Psi21, Psi22, N0, N1, N2) (PackedKreisselmeier).
+  using Packed = typename PackedKreisselmeier<S, 3>::Packed;
 
   Estimator() : Estimator(Config{}) {}
   /// Takes all memory here; validate() is run once and its problems kept.
@@ -144,7 +145,7 @@ class Estimator {
         problems_(cfg.validate()),
         reg_(Time(problems_.ok() ? cfg.n : S(3)), Time(problems_.ok() ? cfg.t0 : S(1)),
              problems_.ok() ? cfg.nodes : 2),
-        ext_(problems_.ok() ? cfg.a : S(1), S(1), Hold::first_order) {
+        ext_(problems_.ok() ? cfg.a : S(1), Hold::first_order) {
     gcfg_ = typename Gradient<S, 3>::Config(3);
     gcfg_.gamma = cfg.gamma;
     reset();
@@ -153,7 +154,7 @@ class Estimator {
   void reset() {
     reg_.reset();
     clock_.reset();
-    ext_.reset(Packed::Zero());
+    ext_.reset(Packed::Zero(), Vec3::Zero(), S(0));
     gcfg_.theta0 = cfg_.theta0;
     grad_ = Gradient<S, 3>(gcfg_);
     t_ = Mat3::Identity();
@@ -178,24 +179,24 @@ class Estimator {
     // differ anyway.
     const S h_t = started_ && cfg_.clock == Clock::t ? clock_.step(reg_.t(), s.t) : S(0);
     reg_.push(s.t, s.y);
-    products(coordinates_times(reg_.mu()), s.y);
+    m_ = coordinates_times(reg_.mu());
     est_.t = s.t;
     ++est_.samples;
     est_.status = Status::ok;
     if (!started_) {
       started_ = true;
-      ext_.reset(products_);
+      ext_.reset(m_, s.y);
       set_anchor();
       recover();
       return est_;
     }
     const S h = cfg_.clock == Clock::t ? h_t : S(reg_.last_gap());
-    const Packed& e = ext_.step(products_, h);
+    const Packed& e = ext_.step(m_, s.y, h);
     Vec3 z;
     const S delta = mix_symmetric(e, z);
     if (!grad_.update(delta, z, h)) est_.status = Status::out_of_range;
     est_.delta = delta;
-    if (cfg_.decorrelate && correlated(e)) decorrelate(unpack(e), s.y);
+    if (cfg_.decorrelate && correlated(e)) decorrelate(Ext::psi(e), s.y);
     if (cfg_.reanchor > S(0) && settled() && s.t - reg_.anchor() >= Time(cfg_.reanchor)) {
       t_ = t_ * reg_.transition().transpose();  // mu_old = Phi'^T mu_new: m is unchanged
       reg_.reanchor();
@@ -218,12 +219,13 @@ class Estimator {
   /// [Psi | N] in the current coordinates.
   Augmented extension() const {
     Augmented a;
-    a.template leftCols<3>() = unpack(ext_.value());
+    a.template leftCols<3>() = Ext::psi(ext_.value());
     a.col(3) = ext_.value().template tail<3>();
     return a;
   }
 
  private:
+  using Ext = PackedKreisselmeier<S, 3>;
   static constexpr S max_correlation = S(0.5);
 
   const Estimate& reject(Status why) {
@@ -231,37 +233,9 @@ class Estimator {
     return est_;
   }
 
-  void products(const Vec3& m, S y) {
-    m_ = m;
-    products_ << m(0) * m(0), m(1) * m(0), m(2) * m(0), m(1) * m(1), m(2) * m(1), m(2) * m(2),
-        m(0) * y, m(1) * y, m(2) * y;
-  }
-
-  static Mat3 unpack(const Packed& e) {
-    Mat3 psi;
-    psi << e(0), e(1), e(2), e(1), e(3), e(4), e(2), e(4), e(5);
-    return psi;
-  }
-
   /// m = T mu for the unit lower triangular T (regressor.hpp: mu(0) = 1).
   Vec3 coordinates_times(const Vec3& mu) const {
     return Vec3(mu(0), t_(1, 0) * mu(0) + mu(1), t_(2, 0) * mu(0) + t_(2, 1) * mu(1) + mu(2));
-  }
-
-  /// Delta = det Psi and z = adj(Psi) N for the symmetric Psi of the packed entries: the cofactors
-  /// of mixing.hpp, each of the 6 distinct ones formed once.
-  static S mix_symmetric(const Packed& e, Vec3& z) {
-    const S p00 = e(0), p10 = e(1), p20 = e(2), p11 = e(3), p21 = e(4), p22 = e(5);
-    const S c00 = p11 * p22 - p21 * p21;
-    const S c10 = p21 * p20 - p10 * p22;
-    const S c20 = p10 * p21 - p11 * p20;
-    const S c11 = p00 * p22 - p20 * p20;
-    const S c21 = p20 * p10 - p00 * p21;
-    const S c22 = p00 * p11 - p10 * p10;
-    const S n0 = e(6), n1 = e(7), n2 = e(8);
-    z = Vec3(c00 * n0 + c10 * n1 + c20 * n2, c10 * n0 + c11 * n1 + c21 * n2,
-             c20 * n0 + c21 * n1 + c22 * n2);
-    return c00 * p00 + c10 * p10 + c20 * p20;  // first column's Laplace expansion
   }
 
   S w_now() const { return w_carry_ * grad_.w().maxCoeff(); }
@@ -313,10 +287,8 @@ class Estimator {
     r(2, 0) = l10 * l21 - l20;
     const Mat3 d = r * psi * r.transpose();
     const Vec3 nn = r * ext_.value().template tail<3>();
-    Packed moved;
-    moved << d(0, 0), d(1, 0), d(2, 0), d(1, 1), d(2, 1), d(2, 2), nn(0), nn(1), nn(2);
-    products(r * m_, y);  // the held input, in the new coordinates
-    ext_.reset(moved, products_);
+    m_ = r * m_;  // the held input, in the new coordinates
+    ext_.reset(Ext::pack(d, nn), m_, y);
     const Vec3& th = grad_.theta();  // th <- R^-T th = L^T th
     gcfg_.theta0 = Vec3(th(0) + l10 * th(1) + l20 * th(2), th(1) + l21 * th(2), th(2));
     w_carry_ = w_now();
@@ -362,12 +334,11 @@ class Estimator {
   Problems problems_;
   Regressor<S, Time> reg_;
   StepClock<S, Time> clock_;
-  ElementwiseLag<S, 9, 1> ext_;
+  Ext ext_;
   typename Gradient<S, 3>::Config gcfg_;
   Gradient<S, 3> grad_;
   Mat3 t_ = Mat3::Identity();
   Vec3 m_ = Vec3::Zero();
-  Packed products_ = Packed::Zero();
   S w_carry_ = S(1);
   Time anchor_tau_ = Time(1);
   S anchor_scale_ = S(1);
