@@ -18,8 +18,9 @@
 // - NeumaierSum (Kahan-Babuska): the exact error of sum + x by Fast2Sum on whichever of the two is
 //   larger (a select, not a branch), accumulated apart and added at value(). For running sums
 //   whose terms may exceed the sum so far: the integral of a signal that crosses zero, a sum of
-//   gaps from an empty start (chirp's regressor). One select and two more operations per add, and
-//   value() is a further addition, so filter states keep the Kahan form.
+//   gaps from an empty start (chirp's regressor). Each add takes two absolute values, a comparison
+//   and a select beyond Kahan's operations, and value() a further addition, so filter states keep
+//   the Kahan form.
 //
 // TwoSum with a renormalisation would take ten operations for the accuracy of either.
 #pragma once
