@@ -140,7 +140,7 @@ class MechanicalUpdate {
 
 /// chirp_update: the paper's example ([Korotina2020]: n = 3, A = 1.5, w0 = 2.1, from t0 = 1 s at
 /// 10 kHz) with the paper's settings in the paper's coordinates (the defaults' n, t0, a, gamma and
-/// theta0; no decorrelation, no re-anchoring; the quadrature stays drem's 8 nodes, the paper
+/// prior; no decorrelation, no re-anchoring; the quadrature stays drem's 8 nodes, the paper
 /// being in continuous time); warm-up to 4 s, replay of [4, 8). Without re-anchoring the
 /// regressor grows with t, so this workload restarts at each wrap (reset(): the window's first
 /// sample becomes the anchor) and replays the window as recorded; one update in 40000 is a

@@ -107,6 +107,11 @@ def keyword(key: str, alias: str = "") -> str:
     return alias or key.replace(".", "_")
 
 
+def last_part(key: str) -> str:
+    """The last part of a dotted config key (``estimator.prior`` -> ``prior``)."""
+    return key.rsplit(".", 1)[-1]
+
+
 #: The converter of each type the key tables name (a value None is "not given", for any key).
 CONVERTERS: dict[str, Callable[[str, Any], Any]] = {}
 
@@ -151,10 +156,16 @@ class Options:
         self.required = required
         self.by_keyword = {o.keyword: o for o in options}
         self.by_dotted = {o.dotted: o for o in options}
-        #: Old dotted key -> new, and old keyword -> new keyword (by the rule).
+        #: Old dotted key -> new, and old keyword -> new keyword: by the rule, and, where the new
+        #: keyword is its key's last part (chirp's ``prior`` for ``estimator.prior``), the old
+        #: key's last part too (``theta0`` for ``estimator.theta0``).
         self.renamed_dotted = {old: new for old, new in renamed}
-        self.renamed_keyword = {keyword(old): self.by_dotted[new].keyword
-                                for old, new in self.renamed_dotted.items()}
+        self.renamed_keyword = {}
+        for old, new in self.renamed_dotted.items():
+            new_keyword = self.by_dotted[new].keyword
+            self.renamed_keyword[keyword(old)] = new_keyword
+            if new_keyword == last_part(new):
+                self.renamed_keyword[last_part(old)] = new_keyword
 
     @classmethod
     def from_table(cls, model: str, rows: Iterable[tuple], renamed: Iterable[tuple[str, str]] = (),

@@ -20,9 +20,9 @@ same output columns, the same numbers.
 a dict (nested as in the file, [[parameter]] a list of dicts; dotted keys such as
 ``"estimator.gamma"`` work too). Keyword arguments override it: the [estimator] keys by name
 (``gamma``, ``lambdas``, ``rho``, ``preset``, ``extension``, ``forgetting``, ``initial_error``,
-``normalized``, ``normalization``, ``peak_decay``, ``theta0``), ``output`` and ``held`` (the [model]
-keys), ``parameters`` (the list of [[parameter]] tables), or any dotted key
-(``**{"parameter.0.degree": 2}``).
+``normalized``, ``normalization``, ``peak_decay``, ``prior``; ``theta0``, its deprecated name,
+with a DeprecationWarning), ``output`` and ``held`` (the [model] keys), ``parameters`` (the list
+of [[parameter]] tables), or any dotted key (``**{"parameter.0.degree": 2}``).
 
 Signals (python-control's convention): a dict of named arrays, each of shape (N,) or (1, N) like
 t; or one array of shape (len(names), N), rows in the order of ``Estimator(cfg).inputs``. The
@@ -42,7 +42,7 @@ import numpy as np
 
 from . import _drem
 from ._arrays import as_signal, as_time
-from ._options import integer, keyword
+from ._options import integer, keyword, last_part
 from ._result import Result
 
 __all__ = ["estimate", "Estimator", "KEYWORDS"]
@@ -56,6 +56,14 @@ KEYWORDS: dict[str, str] = {
     "held": "model.held",
     "parameters": "parameter",
 }
+
+#: Old keywords of renamed keys (``theta0``): they set the old key, which the command's reader
+#: accepts with a DeprecationWarning naming the new one.
+DEPRECATED_KEYWORDS: dict[str, str] = {
+    last_part(old): old for old, _new in _drem.timevarying.renamed
+}
+
+_ALL_KEYWORDS: dict[str, str] = {**KEYWORDS, **DEPRECATED_KEYWORDS}
 
 
 def _plain(v: Any) -> Any:
@@ -101,7 +109,7 @@ def _set(root: dict, dotted: str, value: Any) -> None:
 def _config(config: Any, kwargs: Mapping[str, Any]) -> Any:
     """A file path (when no keyword overrides it: the C++ reader then names FILE:LINE) or a dict."""
     for k in kwargs:
-        if k not in KEYWORDS and "." not in k:
+        if k not in _ALL_KEYWORDS and "." not in k:
             raise ValueError(f"unknown keyword argument '{k}' for timevarying (known: "
                              + ", ".join(KEYWORDS) + ", or a dotted config key)")
     if config is None:
@@ -125,7 +133,7 @@ def _config(config: Any, kwargs: Mapping[str, Any]) -> Any:
     for k, v in _plain(config).items():  # dotted keys of a flat dict, in order
         _set(root, k, v) if "." in k else root.__setitem__(k, v)
     for k, v in kwargs.items():
-        _set(root, KEYWORDS.get(k, k), _plain(v))
+        _set(root, _ALL_KEYWORDS.get(k, k), _plain(v))
     return root
 
 

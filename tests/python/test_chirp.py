@@ -48,7 +48,7 @@ def test_streaming_equals_cli_output_with_config_file_and_every(tmp_path, drem_e
     cfg = tmp_path / "chirp.toml"
     cfg.write_text(
         f"[signal]\nn = {N_EXP}\nt0 = 1.0\n\n[estimator]\na = 1.0\ngamma = [4.0, 4.0, 4.0]\n"
-        'theta0 = [0.0, 0.0, 2.0]\nnodes = 6\nclock = "tau"\nreanchor = 2.0\n'
+        'prior = [0.0, 0.0, 2.0]\nnodes = 6\nclock = "tau"\nreanchor = 2.0\n'
     )
     run_cli(drem_exe, "estimate", "chirp", "--input", tmp_path / "in.csv", "--output",
             tmp_path / "out.csv", "--config", cfg, "--every", 7)
@@ -216,3 +216,16 @@ def test_result_survives_pickle_for_worker_processes():
     back = pickle.loads(pickle.dumps(res))
     assert back.columns == res.columns and back.options == res.options
     np.testing.assert_array_equal(back.A, res.A)
+
+
+def test_theta0_still_sets_the_prior_with_a_deprecation_warning():
+    t, y = chirp_record(t_end=2.0)
+    new = drem.chirp.estimate(t, y, n=N_EXP, prior=[0.0, 0.0, 2.0])
+    with pytest.warns(DeprecationWarning, match="'theta0' is deprecated: it is now 'prior'"):
+        old = drem.chirp.estimate(t, y, n=N_EXP, theta0=[0.0, 0.0, 2.0])
+    assert new.options["prior"] == [0.0, 0.0, 2.0]
+    for c in new.columns:
+        np.testing.assert_array_equal(old[c], new[c])
+    default = drem.chirp.estimate(t, y, n=N_EXP)
+    assert not np.array_equal(default.theta3, new.theta3)  # the prior was applied
+

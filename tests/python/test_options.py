@@ -21,7 +21,7 @@ def test_keywords_are_the_command_key_table_by_one_rule(model):
 
 def test_timevarying_estimator_keywords_are_its_table():
     keys = [row[0] for row in _drem.timevarying.keys]
-    assert "estimator.gamma" in keys and "estimator.theta0" in keys
+    assert "estimator.gamma" in keys and "estimator.prior" in keys
     assert all(drem.timevarying.KEYWORDS[k.split(".")[-1]] == k for k in keys)
 
 
@@ -62,3 +62,22 @@ def test_an_old_name_is_accepted_with_a_deprecation_warning_naming_the_new_one()
 def test_keyword_rule():
     assert keyword("stage1.gamma") == "stage1_gamma"
     assert keyword("motor.pole_pairs", "pole_pairs") == "pole_pairs"
+
+
+def test_chirp_theta0_is_the_deprecated_name_of_prior():
+    assert ("estimator.theta0", "estimator.prior") in _drem.chirp.renamed
+    new = drem.chirp.options.resolve(None, {"n": 3, "prior": [0, 0, 2]})
+    with pytest.warns(DeprecationWarning, match="'theta0' is deprecated: it is now 'prior'"):
+        assert drem.chirp.options.resolve(None, {"n": 3, "theta0": [0, 0, 2]}) == new
+    with pytest.warns(DeprecationWarning, match="'estimator.theta0' is deprecated: it is now "
+                                                "'estimator.prior'"):
+        old = drem.chirp.options.resolve({"signal": {"n": 3}, "estimator": {"theta0": [0, 0, 2]}},
+                                         {})
+    assert old == new
+
+
+def test_timevarying_theta0_is_the_deprecated_name_of_prior():
+    assert ("estimator.theta0", "estimator.prior") in _drem.timevarying.renamed
+    assert drem.timevarying.KEYWORDS["prior"] == "estimator.prior"
+    assert "theta0" not in drem.timevarying.KEYWORDS
+

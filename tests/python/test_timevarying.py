@@ -142,6 +142,19 @@ def test_config_forms_are_the_same_options(tmp_path, data):
             np.testing.assert_array_equal(r[c], ref[c])
 
 
+def test_theta0_still_sets_the_prior_with_a_deprecation_warning(data):
+    t, y, u = data
+    prior = [0.1, -0.2, 0.3, 0.05, -0.1]  # a, a', b, b', b''
+    new = drem.timevarying.estimate(t, {"y": y, "u": u}, CONFIG_DICT, prior=prior)
+    with pytest.warns(DeprecationWarning, match="'estimator.theta0' is deprecated: it is now "
+                                                "'estimator.prior'"):
+        old = drem.timevarying.estimate(t, {"y": y, "u": u}, CONFIG_DICT, theta0=prior)
+    zeros = drem.timevarying.estimate(t, {"y": y, "u": u}, CONFIG_DICT)
+    for c in new.columns:
+        np.testing.assert_array_equal(old[c], new[c])
+    assert not np.array_equal(zeros.a, new.a)  # the prior was applied
+
+
 def test_regressor_expression_of_t_is_not_a_signal(data):
     t, y, u = data
     cfg = {"parameter": [{"name": "a", "regressor": "y*abs(y)", "degree": 1},

@@ -44,19 +44,6 @@ enum class Extension {
   kreisselmeier,     ///< M' = -a M + Phi^T Phi: averages the normal equations over time
 };
 
-/// The configuration keys a stage reports its problems under (static strings).
-struct DremKeys {
-  const char* extension = "extension";
-  const char* forgetting = "forgetting";
-  const char* mu = "mu";
-  const char* start = "start";
-  const char* settle = "settle_time_constants";
-  const char* gamma = "gamma";
-  const char* rho = "rho";
-  const char* peak_decay = "peak_decay";
-  const char* theta0 = "theta0";
-};
-
 /// Settings of one stage after its filter bank: data gate, extension, mixing, estimator. The
 /// defaults are the ones that work without tuning (docs/pmsm.md): the accumulated extension,
 /// equilibrated mixing, a normalised gain of 500; the paper's settings are in each model's paper().
@@ -80,24 +67,26 @@ struct DremSettings {
   S gamma = S(500);          ///< gain of the finite-time estimator, > 0 (the paper: 5)
   S rho = S(0.9);            ///< clip in (0, 1]
   GainScaling<S> scaling{true, S(0)};  ///< normalised by the peak |Delta| (the paper: not)
-  Theta theta0 = Theta::Zero();        ///< prior (the paper: 0)
+  Theta prior = Theta::Zero();         ///< the estimate before the data decide it (the paper: 0)
 
-  Problems validate(const DremKeys& k = {}) const {
+  /// Problems named by field: "mu", "start", "settle_time_constants", "extension", "forgetting",
+  /// "gamma", "rho", "peak_decay", "prior".
+  Problems validate() const {
     Problems p;
-    p.check(!(std::isfinite(mu) && mu > S(0)), k.mu, "must be finite and > 0");
-    p.check(start.has_value() && !(std::isfinite(*start) && *start >= S(0)), k.start,
+    p.check(!(std::isfinite(mu) && mu > S(0)), "mu", "must be finite and > 0");
+    p.check(start.has_value() && !(std::isfinite(*start) && *start >= S(0)), "start",
             "must be finite and >= 0 [s] (leave unset for the automatic start)");
-    p.check(!(std::isfinite(settle_time_constants) && settle_time_constants >= S(0)), k.settle,
-            "must be finite and >= 0");
+    p.check(!(std::isfinite(settle_time_constants) && settle_time_constants >= S(0)),
+            "settle_time_constants", "must be finite and >= 0");
     p.check(extension != Extension::normal_equations && extension != Extension::kreisselmeier,
-            k.extension, "unknown extension");
-    p.check(!(std::isfinite(forgetting) && forgetting >= S(0)), k.forgetting,
+            "extension", "unknown extension");
+    p.check(!(std::isfinite(forgetting) && forgetting >= S(0)), "forgetting",
             "must be finite and >= 0 [1/s]");
-    p.check(!(std::isfinite(gamma) && gamma > S(0)), k.gamma, "must be finite and > 0");
-    p.check(!(rho > S(0) && rho <= S(1)), k.rho, "must lie in (0, 1]");
-    p.check(!(std::isfinite(scaling.peak_decay) && scaling.peak_decay >= S(0)), k.peak_decay,
+    p.check(!(std::isfinite(gamma) && gamma > S(0)), "gamma", "must be finite and > 0");
+    p.check(!(rho > S(0) && rho <= S(1)), "rho", "must lie in (0, 1]");
+    p.check(!(std::isfinite(scaling.peak_decay) && scaling.peak_decay >= S(0)), "peak_decay",
             "must be finite and >= 0 [1/s]");
-    p.check(!theta0.allFinite(), k.theta0, "the prior must be finite");
+    p.check(!prior.allFinite(), "prior", "the prior must be finite");
     return p;
   }
 
@@ -109,7 +98,7 @@ struct DremSettings {
 
   FiniteTimeConfig<S, Q> finite_time() const {
     FiniteTimeConfig<S, Q> c(Q, gamma);
-    c.theta0 = theta0;
+    c.theta0 = prior;
     c.rho = rho;
     c.scaling = scaling;
     return c;

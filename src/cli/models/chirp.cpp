@@ -60,9 +60,9 @@ std::vector<Key<Cfg>> rows() {
        io::value<Cfg, double>([](Cfg& c) -> double& { return c.a; })},
       {"estimator.gamma", "number or array of 3 numbers", "gradient gains (eq. 15)", "gamma",
        "gamma", gamma},
-      {"estimator.theta0", "array of 3 numbers",
-       "initial estimate of (y, y', omega0^2) at the first sample", "theta0", "theta0",
-       io::vector3<Cfg>([](Cfg& c) -> Vec3& { return c.theta0; },
+      {"estimator.prior", "array of 3 numbers",
+       "initial estimate of (y, y', omega0^2) at the first sample", "prior", "prior",
+       io::vector3<Cfg>([](Cfg& c) -> Vec3& { return c.prior; },
                         "needs three numbers (y, y', omega0^2), got ")},
       {"estimator.omega_min", "number", "projection max(omega_min^2, th3) in A; 0: none",
        "omega_min", "omega_min",
@@ -87,7 +87,7 @@ std::vector<Key<Cfg>> rows() {
 }  // namespace
 
 const KeyTable<Cfg>& table() {
-  static const KeyTable<Cfg> t(rows(), Cfg{});
+  static const KeyTable<Cfg> t(rows(), Cfg{}, {}, {{"estimator.theta0", "estimator.prior"}});
   return t;
 }
 

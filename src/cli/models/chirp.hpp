@@ -3,7 +3,8 @@
 // (scenarios/chirp.cpp, the [estimator] keys), `drem compare chirp --input` and the Python module
 // drem.chirp (python/src/chirp.cpp):
 //   [signal]     n (required), t0
-//   [estimator]  a, gamma (one number or three), theta0 (three numbers), omega_min, nodes,
+//   [estimator]  a, gamma (one number or three), prior (three numbers; theta0, its
+//                deprecated name), omega_min, nodes,
 //                reanchor, decorrelate, clock ("t" or "tau"), settle_w
 // Each maps onto dremlib::chirp::Config (include/drem/models/chirp/config.hpp); its validate()
 // problems are reported under these dotted keys. Defined in models/chirp.cpp.

@@ -19,7 +19,7 @@ using Drem = dremlib::mechanical::DremSettings<double>;
 using Mech = dremlib::mechanical::Config<double>;
 
 // The DREM back end shared by both PMSM stages and the mechanical model (keys as DremSettings'
-// validate() names them, but `prior` for theta0); prior_help says what the three numbers are.
+// validate() names them); prior_help says what the three numbers are.
 inline std::vector<Key<Drem>> drem_keys(const std::string& prior_help) {
   namespace io = key_io;
   using dremlib::mechanical::Extension;
@@ -62,8 +62,8 @@ inline std::vector<Key<Drem>> drem_keys(const std::string& prior_help) {
        io::value<Drem, bool>([](Drem& d) -> bool& { return d.scaling.normalized; })},
       {"peak_decay", "number", "forgetting rate of that peak [1/s]", "peak_decay", "",
        io::value<Drem, double>([](Drem& d) -> double& { return d.scaling.peak_decay; })},
-      {"prior", "array of 3 numbers", prior_help, "theta0", "",
-       io::vector3<Drem>([](Drem& d) -> Eigen::Vector3d& { return d.theta0; },
+      {"prior", "array of 3 numbers", prior_help, "prior", "",
+       io::vector3<Drem>([](Drem& d) -> Eigen::Vector3d& { return d.prior; },
                          "expected 3 numbers, got ")},
   };
 }

@@ -55,23 +55,23 @@ std::vector<Key<Settings>> estimator_rows() {
                    : io::show_numbers(s.lambdas.data(), static_cast<std::size_t>(s.lambda_count));
       },
       ""};
-  KeyIo<Settings> theta0{[](ConfigReader& config, const std::string& key, Settings& s) {
-                           const auto th = config.find<std::vector<double>>(key);
-                           if (!th) return;
-                           if (th->size() > static_cast<std::size_t>(tv::max_states)) {
-                             config.fail(key, "at most " + std::to_string(tv::max_states) +
-                                                  " values, got " + std::to_string(th->size()));
-                           }
-                           s.theta0_count = static_cast<int>(th->size());
-                           for (std::size_t i = 0; i < th->size(); ++i) s.theta0[i] = (*th)[i];
-                         },
-                         [](const Settings& s) {
-                           return s.theta0_count == 0
-                                      ? std::string("zeros")
-                                      : io::show_numbers(s.theta0.data(),
-                                                         static_cast<std::size_t>(s.theta0_count));
-                         },
-                         ""};
+  KeyIo<Settings> prior{[](ConfigReader& config, const std::string& key, Settings& s) {
+                          const auto th = config.find<std::vector<double>>(key);
+                          if (!th) return;
+                          if (th->size() > static_cast<std::size_t>(tv::max_states)) {
+                            config.fail(key, "at most " + std::to_string(tv::max_states) +
+                                                 " values, got " + std::to_string(th->size()));
+                          }
+                          s.prior_count = static_cast<int>(th->size());
+                          for (std::size_t i = 0; i < th->size(); ++i) s.prior[i] = (*th)[i];
+                        },
+                        [](const Settings& s) {
+                          return s.prior_count == 0
+                                     ? std::string("zeros")
+                                     : io::show_numbers(s.prior.data(),
+                                                        static_cast<std::size_t>(s.prior_count));
+                        },
+                        ""};
   std::vector<Key<Settings>> rows = {
       {"estimator.preset", "string",
        "default (scale-free, measured) or paper (the paper's settings); other keys override it", "",
@@ -108,9 +108,9 @@ std::vector<Key<Settings>> estimator_rows() {
       {"estimator.initial_error", "boolean",
        "estimate the error of the first sample of the output (the paper's Remark 2)", "", "",
        io::value<Settings, bool>([](Settings& s) -> bool& { return s.initial_error; })},
-      {"estimator.theta0", "array of numbers",
-       "prior of every parameter and its derivatives, in parameter order", "estimator.theta0", "",
-       theta0},
+      {"estimator.prior", "array of numbers",
+       "prior of every parameter and its derivatives, in parameter order", "estimator.prior", "",
+       prior},
   };
   // Python keywords (drem.timevarying): each key's last part.
   for (auto& k : rows) k.alias = k.key.substr(k.key.rfind('.') + 1);
@@ -120,7 +120,8 @@ std::vector<Key<Settings>> estimator_rows() {
 }  // namespace
 
 const KeyTable<Settings>& estimator_table() {
-  static const KeyTable<Settings> t(estimator_rows(), Settings{}, {{"paper", Settings::paper()}});
+  static const KeyTable<Settings> t(estimator_rows(), Settings{}, {{"paper", Settings::paper()}},
+                                    {{"estimator.theta0", "estimator.prior"}});
   return t;
 }
 

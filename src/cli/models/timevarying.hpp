@@ -3,7 +3,8 @@
 // lists its [model] and [[parameter]] keys before them) and `drem simulate nomoto`
 // (scenarios/nomoto.cpp):
 //   [estimator]  preset ("default" or "paper"), lambdas, gamma, rho, normalized, normalization,
-//                peak_decay, extension, forgetting, initial_error, theta0
+//                peak_decay, extension, forgetting, initial_error, prior (theta0, its
+//                deprecated name)
 // Each maps onto dremlib::timevarying::Settings (include/drem/models/timevarying/config.hpp),
 // whose problems Config::validate() names in the scope "estimator": the same dotted keys.
 // Defined in models/timevarying.cpp.

@@ -2,7 +2,7 @@
 // signal.t0 to signal.t_end, white Gaussian noise of standard deviation noise.sd added, estimated
 // by dremlib::chirp (the estimator keys are those of `drem estimate chirp`). Built-in settings:
 // scenarios/chirp.toml (the paper: n = 3, A = 1.5, w0 = 2.1, phi = 0, a = 0.5, gamma = 3.5,
-// t0 = 1, theta0 = (0, 0, 1), at 10 kHz). Figures: the analogues of the paper's figures 1-4
+// t0 = 1, prior = (0, 0, 1), at 10 kHz). Figures: the analogues of the paper's figures 1-4
 // (signal, theta errors, A and w0 against truth) and the relative errors on a log scale.
 #include <cmath>
 #include <numbers>

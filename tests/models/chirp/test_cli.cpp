@@ -113,7 +113,7 @@ TEST_F(CliChirp, bad_config_is_reported_by_key_before_any_data) {
        "config key 'estimator.gamma': needs one number or three, got 2 numbers"},
       {{"signal.n=3", "estimator.gamma=[1,2,3]"},
        "config key 'estimator.decorrelate': needs equal"},
-      {{"signal.n=3", "estimator.theta0=[0,0]"}, "config key 'estimator.theta0': needs three"},
+      {{"signal.n=3", "estimator.prior=[0,0]"}, "config key 'estimator.prior': needs three"},
       {{"signal.n=3", "estimator.nodes=9"}, "config key 'estimator.nodes': must be in 2..8"},
       {{"signal.n=3", "estimator.clock=s"}, "config key 'estimator.clock': must be \"t\" or"},
       {{"signal.n=3", "estimator.gama=1"},
@@ -128,6 +128,25 @@ TEST_F(CliChirp, bad_config_is_reported_by_key_before_any_data) {
     EXPECT_NE(r.err.find(c.message), std::string::npos) << r.err;
     EXPECT_EQ(r.out, "") << c.message;
   }
+}
+
+TEST_F(CliChirp, the_deprecated_key_theta0_is_read_as_prior_with_a_warning) {
+  const std::string csv = paper_csv(1.0, 1.5);
+  const auto by_new = estimate(csv, {"--set", "signal.n=3", "--set", "estimator.prior=[0,0,2]"});
+  const auto by_old = estimate(csv, {"--set", "signal.n=3", "--set", "estimator.theta0=[0,0,2]"});
+  ASSERT_EQ(by_new.exit_code, 0) << by_new.err;
+  ASSERT_EQ(by_old.exit_code, 0) << by_old.err;
+  EXPECT_EQ(by_old.out, by_new.out);
+  EXPECT_EQ(by_new.err.find("deprecated"), std::string::npos) << by_new.err;
+  EXPECT_NE(by_old.err.find("drem: warning: config key 'estimator.theta0' is deprecated: it is "
+                            "now 'estimator.prior'"),
+            std::string::npos)
+      << by_old.err;
+  // A bad value under the old name is reported under the new one.
+  const auto bad = estimate(csv, {"--set", "signal.n=3", "--set", "estimator.theta0=[0,0]"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("config key 'estimator.prior': needs three"), std::string::npos)
+      << bad.err;
 }
 
 TEST_F(CliChirp, simulate_runs_the_paper_example_and_summarises_it) {

@@ -235,7 +235,7 @@ TEST(ChirpEstimator, white_noise_of_1_percent_and_the_tau_clock_that_lowers_its_
 TEST(ChirpEstimator, projection_keeps_A_finite_from_a_zero_frequency_prior) {
   const Record r = chirp_test::paper_example();
   Config<double> cfg = chirp_test::config_for<double>(r);
-  cfg.theta0 = Eigen::Vector3d(0, 0, 0);
+  cfg.prior = Eigen::Vector3d(0, 0, 0);
   EXPECT_FALSE(cfg.validate().ok());  // no projection: th3 = 0 is refused
   cfg.omega_min = 0.5;
   ASSERT_TRUE(cfg.validate().ok());

@@ -326,9 +326,9 @@ TEST(Mechanical, configuration_problems_name_their_keys) {
   c.drem.rho = 1.5;
   c.drem.start = -1.0;
   c.drem.forgetting = std::numeric_limits<double>::quiet_NaN();
-  c.drem.theta0(1) = std::numeric_limits<double>::infinity();
+  c.drem.prior(1) = std::numeric_limits<double>::infinity();
   const auto p = c.validate();
-  for (const char* key : {"gamma", "rho", "start", "forgetting", "theta0"}) {
+  for (const char* key : {"gamma", "rho", "start", "forgetting", "prior"}) {
     EXPECT_TRUE(has(p, key)) << key;
   }
   // An estimator built from it estimates nothing and says why.

@@ -54,11 +54,11 @@ TEST(PmsmConfig, problems_name_the_stage_and_key) {
 TEST(PmsmConfig, a_stage2_prior_per_unit_flux_needs_a_flux_prior) {
   Config<double> c;
   c.pole_pairs = 5;
-  c.stage2.drem.theta0 << 1e-4, 0.01, 0.0;
-  EXPECT_TRUE(has(c.validate(), "stage2.theta0"));
-  c.stage1.drem.theta0(2) = 0.2;
+  c.stage2.drem.prior << 1e-4, 0.01, 0.0;
+  EXPECT_TRUE(has(c.validate(), "stage2.prior"));
+  c.stage1.drem.prior(2) = 0.2;
   EXPECT_TRUE(c.validate().ok());
-  c.stage1.drem.theta0(2) = 0.0;
+  c.stage1.drem.prior(2) = 0.0;
   c.stage2_torque = Stage2Torque::estimated_flux;
   EXPECT_TRUE(c.validate().ok());
 }
@@ -67,8 +67,8 @@ TEST(PmsmConfig, a_stage2_prior_per_unit_flux_needs_a_flux_prior) {
 TEST(PmsmConfig, priors_are_the_estimates_before_the_data_start) {
   Config<double> c;
   c.pole_pairs = 5;
-  c.stage1.drem.theta0 << 9.0, 0.04, 0.2;
-  c.stage2.drem.theta0 << 6e-5, 0.05, 0.1;
+  c.stage1.drem.prior << 9.0, 0.04, 0.2;
+  c.stage2.drem.prior << 6e-5, 0.05, 0.1;
   for (auto mode : {Stage2Torque::per_unit_flux, Stage2Torque::estimated_flux}) {
     c.stage2_torque = mode;
     Estimator<double> est(c);

@@ -94,8 +94,8 @@ tv::Config<S> convert(const tv::Config<double>& d) {
   f.normalized = e.normalized;
   f.normalization = e.normalization;
   f.peak_decay = static_cast<S>(e.peak_decay);
-  for (std::size_t i = 0; i < f.theta0.size(); ++i) f.theta0[i] = static_cast<S>(e.theta0[i]);
-  f.theta0_count = e.theta0_count;
+  for (std::size_t i = 0; i < f.prior.size(); ++i) f.prior[i] = static_cast<S>(e.prior[i]);
+  f.prior_count = e.prior_count;
   return c;
 }
 

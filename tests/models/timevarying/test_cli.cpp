@@ -218,6 +218,33 @@ TEST_F(CliTimeVarying, bad_config_is_an_error_naming_the_key_before_any_data_is_
   EXPECT_NE(missing.err.find("missing column 'v'"), std::string::npos) << missing.err;
 }
 
+TEST_F(CliTimeVarying, the_deprecated_key_estimator_theta0_is_read_as_estimator_prior) {
+  const std::string in =
+      dir.write("nomoto.csv", csv_of(dremlib::test::simulate(dremlib::test::nomoto(100.0))));
+  const std::string cfg = dir.write("paper.toml", paper_config);
+  const auto run = [&](const std::string& set) {
+    return run_drem({"estimate", "timevarying", "--config", cfg, "--input", in, "--set", set});
+  };
+  const auto by_new = run("estimator.prior=[0.1, 0.2, 0.3, 0.4]");
+  const auto by_old = run("estimator.theta0=[0.1, 0.2, 0.3, 0.4]");
+  const auto zeros = run("estimator.prior=[0, 0, 0, 0]");
+  ASSERT_EQ(by_new.exit_code, 0) << by_new.err;
+  ASSERT_EQ(by_old.exit_code, 0) << by_old.err;
+  EXPECT_EQ(by_old.out, by_new.out);
+  EXPECT_NE(by_old.out, zeros.out);  // the prior was applied
+  EXPECT_EQ(by_new.err.find("deprecated"), std::string::npos) << by_new.err;
+  EXPECT_NE(by_old.err.find("drem: warning: config key 'estimator.theta0' is deprecated: it is "
+                            "now 'estimator.prior'"),
+            std::string::npos)
+      << by_old.err;
+  // validate()'s problem with it is reported under the new name.
+  const auto bad = run("estimator.theta0=[1, 2]");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("config key 'estimator.prior': needs one value per generator state"),
+            std::string::npos)
+      << bad.err;
+}
+
 TEST_F(CliTimeVarying, simulate_nomoto_reproduces_the_papers_example) {
   const std::string out = (dir / "run").string();
   const auto r = run_drem({"simulate", "nomoto", "-o", out},

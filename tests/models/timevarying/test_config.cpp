@@ -142,11 +142,11 @@ TYPED_TEST(TimeVaryingConfig, estimator_settings_are_checked_not_clamped) {
 TYPED_TEST(TimeVaryingConfig, prior_must_have_one_finite_value_per_state) {
   using S = TypeParam;
   auto c = two_lines<S>();
-  c.estimator.set_theta0({S(1), S(2), S(3)});
-  EXPECT_TRUE(has(c.validate(), "estimator.theta0", "one value per"));
-  c.estimator.set_theta0({S(1), S(2), S(3), std::numeric_limits<S>::infinity()});
-  EXPECT_TRUE(has(c.validate(), "estimator.theta0", "finite"));
-  c.estimator.set_theta0({S(1), S(2), S(3), S(4)});
+  c.estimator.set_prior({S(1), S(2), S(3)});
+  EXPECT_TRUE(has(c.validate(), "estimator.prior", "one value per"));
+  c.estimator.set_prior({S(1), S(2), S(3), std::numeric_limits<S>::infinity()});
+  EXPECT_TRUE(has(c.validate(), "estimator.prior", "finite"));
+  c.estimator.set_prior({S(1), S(2), S(3), S(4)});
   EXPECT_TRUE(c.validate().ok());
 }
 

@@ -3,8 +3,8 @@
 //
 // Defaults are the paper's example ([Korotina2020], its simulation section): n = 3, t0 = 1,
 // a = 0.5 (eq. 13), gamma_1 = gamma_2 = gamma_3 = 3.5 (eq. 15), initial estimate
-// theta(t0) = (0, 0, 1). The other keys are drem's: the quadrature order, re-anchoring and
-// decorrelation, the clock, the projection of eq. (12) and the threshold of the settled flag.
+// theta(t0) = (0, 0, 1) (the prior). The other keys are drem's: the quadrature order, re-anchoring
+// and decorrelation, the clock, the projection of eq. (12) and the threshold of the settled flag.
 // validate() reports every bad value; nothing is clamped.
 #pragma once
 
@@ -40,7 +40,7 @@ struct Config {
   /// Initial estimate of x(t0) = (y, y', w0^2) at the first sample (eq. 6). Its third entry must
   /// be > 0 unless omega_min > 0 (the paper's argument for A without projection: th3 monotone
   /// from a positive start never reaches zero).
-  Vec3 theta0 = Vec3(S(0), S(0), S(1));
+  Vec3 prior = Vec3(S(0), S(0), S(1));
   /// Projection max(omega_min^2, th3) in A and phi (the paper's proj, after eq. 12); 0: none,
   /// |th3| is used.
   S omega_min = S(0);
@@ -63,10 +63,10 @@ struct Config {
     p.check(!(a > S(0)) || !std::isfinite(a), "a", "must be finite and > 0");
     p.check(!(gamma.array() > S(0)).all() || !gamma.allFinite(), "gamma",
             "every gain must be finite and > 0");
-    p.check(!theta0.allFinite(), "theta0", "initial estimate must be finite");
+    p.check(!prior.allFinite(), "prior", "initial estimate must be finite");
     p.check(!(omega_min >= S(0)) || !std::isfinite(omega_min), "omega_min",
             "must be finite and >= 0");
-    p.check(omega_min == S(0) && !(theta0(2) > S(0)), "theta0",
+    p.check(omega_min == S(0) && !(prior(2) > S(0)), "prior",
             "third entry (omega0^2) must be > 0 when there is no projection (omega_min = 0)");
     p.check(decorrelate && !(gamma(0) == gamma(1) && gamma(1) == gamma(2)), "decorrelate",
             "needs equal gains (set decorrelate = false for gains per element)");

@@ -154,7 +154,7 @@ class Estimator {
     reg_.reset();
     clock_.reset();
     ext_.reset(Packed::Zero());
-    gcfg_.theta0 = cfg_.theta0;
+    gcfg_.theta0 = cfg_.prior;
     grad_ = Gradient<S, 3>(gcfg_);
     t_ = Mat3::Identity();
     w_carry_ = S(1);

@@ -20,19 +20,9 @@ namespace dremlib::mechanical {
 
 // The core's names the configuration is written in, under the model's name too
 // (mechanical::DremSettings, ...), as the drem command and the Python module spell them.
-using dremlib::DremKeys;
 using dremlib::DremSettings;
 using dremlib::Extension;
 using dremlib::FilterConstants;
-
-/// The keys the mechanical configuration reports its problems under (the PMSM model reports them
-/// in the scope of its member stage2).
-struct Keys {
-  const char* betas = "betas";
-  const char* theta_hold = "theta_hold";
-  const char* torque_hold = "torque_hold";
-  DremKeys drem{};
-};
 
 template <Real S, int MaxBetas = 4>
 struct Config {
@@ -69,13 +59,16 @@ struct Config {
     return c;
   }
 
-  Problems validate(const Keys& k = {}) const {
-    Problems p = betas.validate(k.betas, 3);
-    p.check(theta_hold != Hold::zero_order && theta_hold != Hold::first_order, k.theta_hold,
+  /// Problems named by field: "betas", "theta_hold", "torque_hold", and the back end's as
+  /// DremSettings::validate() names them ("gamma", "prior", ...; the PMSM model reports them in the
+  /// scope of its member stage2).
+  Problems validate() const {
+    Problems p = betas.validate("betas", 3);
+    p.check(theta_hold != Hold::zero_order && theta_hold != Hold::first_order, "theta_hold",
             "unknown hold");
-    p.check(torque_hold != Hold::zero_order && torque_hold != Hold::first_order, k.torque_hold,
+    p.check(torque_hold != Hold::zero_order && torque_hold != Hold::first_order, "torque_hold",
             "unknown hold");
-    p.append(drem.validate(k.drem));
+    p.append(drem.validate());
     return p;
   }
 };

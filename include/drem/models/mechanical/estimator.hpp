@@ -82,8 +82,7 @@ class Estimator {
   using Column = typename Stage::Column;
   using Vec3 = Vector<S, 3>;
 
-  explicit Estimator(const Config& cfg = Config{}, const Keys& keys = Keys{})
-      : cfg_(cfg), problems_(cfg.validate(keys)) {
+  explicit Estimator(const Config& cfg = Config{}) : cfg_(cfg), problems_(cfg.validate()) {
     if (!problems_.ok()) return;
     k_ = cfg_.betas.size();
     const Hold th = cfg_.theta_hold;
@@ -107,9 +106,9 @@ class Estimator {
       return;
     }
     drem_.reset();
-    est_.j = cfg_.drem.theta0(0);
-    est_.f = cfg_.drem.theta0(1);
-    est_.tau_L = cfg_.drem.theta0(2);
+    est_.j = cfg_.drem.prior(0);
+    est_.f = cfg_.drem.prior(1);
+    est_.tau_L = cfg_.drem.prior(2);
   }
 
   /// Keeps data out of the estimator until set_origin() (the PMSM model waits for its flux).

@@ -4,7 +4,6 @@
 #include "drem/estimator/drem_stage.hpp"
 
 namespace dremlib::mechanical {
-using dremlib::DremKeys;
 using dremlib::DremSettings;
 using dremlib::Extension;
 template <Real S, int MaxRows>

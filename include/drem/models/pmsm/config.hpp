@@ -20,7 +20,6 @@
 namespace dremlib::pmsm {
 
 // The core's names the configuration is written in, under the model's name too.
-using dremlib::DremKeys;
 using dremlib::DremSettings;
 using dremlib::Extension;
 using dremlib::FilterConstants;
@@ -56,7 +55,7 @@ struct Stage1Config {
   DremSettings<S> drem;
 
   /// Problems named by field ("alphas", "post_filter", ...; the back end's as DremSettings names
-  /// them: "gamma", "theta0", ...).
+  /// them: "gamma", "prior", ...).
   Problems validate() const {
     Problems p = alphas.validate("alphas", 2);
     p.check(!(std::isfinite(post_filter) && post_filter >= S(0)), "post_filter",
@@ -65,7 +64,7 @@ struct Stage1Config {
     p.check(!hold_ok(voltage_hold), "voltage_hold", "unknown hold");
     p.check(!hold_ok(current_hold), "current_hold", "unknown hold");
     p.check(!hold_ok(angle_hold), "angle_hold", "unknown hold");
-    p.append(drem.validate(mechanical::DremKeys{}));
+    p.append(drem.validate());
     return p;
   }
 };
@@ -98,7 +97,7 @@ struct Config {
   }
 
   /// Problems are named by field: pole_pairs, stage2_torque, and each stage's own names in the
-  /// scope of its member (scope "stage1", key "alphas"; scope "stage2", key "theta0").
+  /// scope of its member (scope "stage1", key "alphas"; scope "stage2", key "prior").
   Problems validate() const {
     Problems p;
     p.check(pole_pairs < 1, "pole_pairs", "required: the number of pole pairs, a positive integer");
@@ -107,9 +106,9 @@ struct Config {
     p.check(stage2_torque != Stage2Torque::per_unit_flux &&
                 stage2_torque != Stage2Torque::estimated_flux,
             "stage2_torque", "unknown torque signal");
-    p.check(stage2_torque == Stage2Torque::per_unit_flux && !stage2.drem.theta0.isZero() &&
-                !(stage1.drem.theta0(2) > S(0)),
-            "theta0",
+    p.check(stage2_torque == Stage2Torque::per_unit_flux && !stage2.drem.prior.isZero() &&
+                !(stage1.drem.prior(2) > S(0)),
+            "prior",
             "a nonzero stage-2 prior with the per-unit-flux torque needs a positive "
             "stage-1 lambda_m prior",
             "stage2");

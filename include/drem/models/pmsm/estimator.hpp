@@ -86,9 +86,8 @@ class Estimator {
     stage1_ = Stage1<S, MaxAlphas>(cfg_.stage1);
     typename Mechanical::Config m = cfg_.stage2;
     if (per_unit()) {
-      const S lm0 = cfg_.stage1.drem.theta0(2);
-      m.drem.theta0 =
-          lm0 > S(0) ? Vector<S, 3>(cfg_.stage2.drem.theta0 / lm0) : Vector<S, 3>::Zero();
+      const S lm0 = cfg_.stage1.drem.prior(2);
+      m.drem.prior = lm0 > S(0) ? Vector<S, 3>(cfg_.stage2.drem.prior / lm0) : Vector<S, 3>::Zero();
     }
     stage2_ = Mechanical(m);
     reset();

@@ -134,9 +134,9 @@ struct Settings {
   Normalization normalization = Normalization::energy;
   S peak_decay = S(0);  ///< peak normalisation: rate [1/s] at which the peak is forgotten
   /// Prior of the parameters' states theta(t0) (the estimate before the data decide it);
-  /// theta0_count = 0 means zeros, otherwise it must equal q.
-  std::array<S, max_states> theta0{};
-  int theta0_count = 0;
+  /// prior_count = 0 means zeros, otherwise it must equal q.
+  std::array<S, max_states> prior{};
+  int prior_count = 0;
 
   /// The paper's settings ([Dang2021], the Nomoto example): lambdas 1..q, instantaneous
   /// mixing by Cramer's rule, z(0) = y(0) taken as exact, gamma = 1000 on the raw Delta, rho = 1.
@@ -159,14 +159,17 @@ struct Settings {
     }
     return *this;
   }
-  Settings& set_theta0(std::initializer_list<S> th) {
-    theta0_count = static_cast<int>(th.size());
+  Settings& set_prior(std::initializer_list<S> th) {
+    prior_count = static_cast<int>(th.size());
     int i = 0;
     for (S v : th) {
-      if (i < max_states) theta0[static_cast<std::size_t>(i)] = v;
+      if (i < max_states) prior[static_cast<std::size_t>(i)] = v;
       ++i;
     }
     return *this;
+  }
+  [[deprecated("use set_prior")]] Settings& set_theta0(std::initializer_list<S> th) {
+    return set_prior(th);
   }
 };
 
@@ -327,14 +330,14 @@ struct Config {
             "normalization", "must be energy or peak");
     s.check(!(std::isfinite(e.peak_decay) && e.peak_decay >= S(0)), "peak_decay",
             "must be finite and >= 0");
-    if (e.theta0_count != 0) {
-      if (!s.check(e.theta0_count != q, "theta0",
+    if (e.prior_count != 0) {
+      if (!s.check(e.prior_count != q, "prior",
                    "needs one value per generator state of the parameters, or none for zeros")) {
         bool finite = true;
         for (int i = 0; i < q; ++i) {
-          finite = finite && std::isfinite(e.theta0[static_cast<std::size_t>(i)]);
+          finite = finite && std::isfinite(e.prior[static_cast<std::size_t>(i)]);
         }
-        s.check(!finite, "theta0", "every prior value must be finite");
+        s.check(!finite, "prior", "every prior value must be finite");
       }
     }
     p.append(s, "estimator");

@@ -104,7 +104,7 @@ class Estimator {
     fc.rho = e.rho;
     fc.scaling.normalized = e.normalized && e.normalization == Normalization::peak;
     fc.scaling.peak_decay = e.peak_decay;
-    for (int i = 0; i < e.theta0_count; ++i) fc.theta0(i) = e.theta0[static_cast<std::size_t>(i)];
+    for (int i = 0; i < e.prior_count; ++i) fc.theta0(i) = e.prior[static_cast<std::size_t>(i)];
     core_ = Core(fc);
     energy_ = e.normalized && e.normalization == Normalization::energy;
     extend_ = e.extension == Extension::kreisselmeier;
