@@ -351,5 +351,23 @@ TEST(SimDrive, config_validate_lists_problems_and_the_drive_refuses_a_bad_config
   EXPECT_THROW(PmsmDrive{bad}, std::invalid_argument);
 }
 
+TEST(SimDrive, config_validate_names_a_members_problem_under_the_member) {
+  DriveConfig bad;
+  bad.motor.R = -1.0;
+  bad.foc.current_limit = -1.0;
+  bad.integrator.abs_tol = 0.0;
+  bad.noise.current = -0.1;
+  bad.controller_model = MotorParams{};
+  bad.controller_model->j = 0.0;
+  const auto problems = bad.validate();
+  for (const char* start : {"motor.R must", "foc.current_limit must", "controller_model.j must",
+                            "integrator.abs_tol must", "noise.current must"}) {
+    bool found = false;
+    for (const auto& p : problems) found = found || p.rfind(start, 0) == 0;
+    EXPECT_TRUE(found) << start;
+  }
+  EXPECT_EQ(problems.size(), 5u);
+}
+
 }  // namespace
 }  // namespace dremlib::sim

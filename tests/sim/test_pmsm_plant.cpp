@@ -157,7 +157,7 @@ TEST(SimPlant, paper_defaults_are_valid_and_validate_names_each_bad_value) {
   m.f = -0.1;
   const auto problems = m.validate();
   ASSERT_EQ(problems.size(), 5u);
-  for (const char* key : {"motor.R", "motor.L", "motor.pole_pairs", "motor.j", "motor.f"}) {
+  for (const char* key : {"R", "L", "pole_pairs", "j", "f"}) {
     bool found = false;
     for (const auto& p : problems) found = found || p.rfind(std::string(key) + " ", 0) == 0;
     EXPECT_TRUE(found) << key;

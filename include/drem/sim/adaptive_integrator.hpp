@@ -34,17 +34,19 @@ struct IntegratorConfig {
   double max_step = std::numeric_limits<double>::infinity();  ///< largest step [s]
   std::size_t max_steps_per_interval = 1'000'000;  ///< attempts (accepted + rejected) allowed
 
+  /// Problems with the tolerances, one line each, naming the field ("abs_tol must ..."); empty
+  /// when usable.
   std::vector<std::string> validate() const {
     std::vector<std::string> problems;
     if (!(std::isfinite(abs_tol) && abs_tol > 0.0)) {
-      problems.push_back("integrator.abs_tol must be finite and > 0");
+      problems.push_back("abs_tol must be finite and > 0");
     }
     if (!(std::isfinite(rel_tol) && rel_tol >= 0.0)) {
-      problems.push_back("integrator.rel_tol must be finite and >= 0");
+      problems.push_back("rel_tol must be finite and >= 0");
     }
-    if (!(max_step > 0.0)) problems.push_back("integrator.max_step must be > 0");
+    if (!(max_step > 0.0)) problems.push_back("max_step must be > 0");
     if (max_steps_per_interval == 0) {
-      problems.push_back("integrator.max_steps_per_interval must be > 0");
+      problems.push_back("max_steps_per_interval must be > 0");
     }
     return problems;
   }

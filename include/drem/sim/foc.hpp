@@ -73,28 +73,30 @@ struct FocConfig {
   /// The paper's controller (identical to the defaults).
   static FocConfig paper() { return FocConfig{}; }
 
+  /// Problems with the settings, one line each, naming the field ("speed gains ..."); empty when
+  /// usable.
   std::vector<std::string> validate() const {
     std::vector<std::string> problems;
     const auto gains = [&problems](const PiGains& g, const char* name) {
       if (!(std::isfinite(g.kp) && g.kp >= 0.0 && std::isfinite(g.ki) && g.ki >= 0.0)) {
-        problems.push_back(std::string("foc.") + name + " gains must be finite and >= 0");
+        problems.push_back(std::string(name) + " gains must be finite and >= 0");
       }
       if (g.kp == 0.0 && g.ki == 0.0) {
-        problems.push_back(std::string("foc.") + name + " gains are both zero");
+        problems.push_back(std::string(name) + " gains are both zero");
       }
     };
     gains(speed, "speed");
     gains(current, "current");
-    if (!speed_reference) problems.push_back("foc.speed_reference is empty");
-    if (!d_current_reference) problems.push_back("foc.d_current_reference is empty");
-    if (!(voltage_limit > 0.0)) problems.push_back("foc.voltage_limit must be > 0 (inf: none)");
-    if (!(current_limit > 0.0)) problems.push_back("foc.current_limit must be > 0 (inf: none)");
+    if (!speed_reference) problems.push_back("speed_reference is empty");
+    if (!d_current_reference) problems.push_back("d_current_reference is empty");
+    if (!(voltage_limit > 0.0)) problems.push_back("voltage_limit must be > 0 (inf: none)");
+    if (!(current_limit > 0.0)) problems.push_back("current_limit must be > 0 (inf: none)");
     if (!(std::isfinite(tracking_gain) && tracking_gain >= 0.0)) {
-      problems.push_back("foc.tracking_gain must be finite and >= 0");
+      problems.push_back("tracking_gain must be finite and >= 0");
     }
     if (anti_windup == AntiWindup::kBackCalculation && tracking_gain == 0.0 &&
         (speed.kp == 0.0 || current.kp == 0.0)) {
-      problems.push_back("foc.tracking_gain = 0 means ki / kp, which needs kp > 0");
+      problems.push_back("tracking_gain = 0 means ki / kp, which needs kp > 0");
     }
     return problems;
   }

@@ -112,8 +112,11 @@ struct NomotoRun {
   std::uint64_t seed = 1;  ///< noise seed
   IntegratorConfig integrator{1e-12, 1e-12};
 
+  /// Problems, one line each, naming the field (the integrator's as "integrator.abs_tol ...");
+  /// empty when usable.
   std::vector<std::string> validate() const {
-    std::vector<std::string> problems = integrator.validate();
+    std::vector<std::string> problems;
+    for (const auto& p : integrator.validate()) problems.push_back("integrator." + p);
     if (!(std::isfinite(y0))) problems.push_back("y0 must be finite");
     if (!(std::isfinite(duration) && duration > 0.0)) {
       problems.push_back("duration must be finite and > 0");

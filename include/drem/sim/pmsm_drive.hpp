@@ -71,6 +71,19 @@ struct MeasurementNoise {
 
   /// The paper's noise: +-0.05 A, +-0.1 V, voltage scaled by 0.99.
   static MeasurementNoise paper() { return {0.05, 0.1, 0.99, 1}; }
+
+  /// Problems, one line each, naming the field ("current must ..."); empty when usable.
+  std::vector<std::string> validate() const {
+    std::vector<std::string> problems;
+    if (!(std::isfinite(current) && current >= 0.0)) {
+      problems.push_back("current must be finite and >= 0");
+    }
+    if (!(std::isfinite(voltage) && voltage >= 0.0)) {
+      problems.push_back("voltage must be finite and >= 0");
+    }
+    if (!std::isfinite(voltage_scale)) problems.push_back("voltage_scale not finite");
+    return problems;
+  }
 };
 
 struct DriveConfig {
@@ -96,26 +109,22 @@ struct DriveConfig {
     return c;
   }
 
-  /// Problems with the configuration, one line each; empty when usable.
+  /// Problems with the configuration, one line each, naming the field (a member's as
+  /// "motor.R must ..."); empty when usable.
   std::vector<std::string> validate() const {
-    std::vector<std::string> problems = motor.validate();
-    const auto append = [&problems](const std::vector<std::string>& more, const char* prefix) {
-      for (const auto& p : more) problems.push_back(prefix + p);
+    std::vector<std::string> problems;
+    const auto append = [&problems](const std::vector<std::string>& more, const char* member) {
+      for (const auto& p : more) problems.push_back(member + ("." + p));
     };
-    append(foc.validate(), "");
-    if (controller_model) append(controller_model->validate(), "controller_model: ");
-    append(integrator.validate(), "");
+    append(motor.validate(), "motor");
+    append(foc.validate(), "foc");
+    if (controller_model) append(controller_model->validate(), "controller_model");
+    append(integrator.validate(), "integrator");
     if (!(std::isfinite(control_rate) && control_rate > 0.0)) {
       problems.push_back("control_rate must be finite and > 0");
     }
     if (!load_torque) problems.push_back("load_torque is empty");
-    if (!(std::isfinite(noise.current) && noise.current >= 0.0)) {
-      problems.push_back("noise.current must be finite and >= 0");
-    }
-    if (!(std::isfinite(noise.voltage) && noise.voltage >= 0.0)) {
-      problems.push_back("noise.voltage must be finite and >= 0");
-    }
-    if (!std::isfinite(noise.voltage_scale)) problems.push_back("noise.voltage_scale not finite");
+    append(noise.validate(), "noise");
     const PmsmState& x = initial_state;
     if (!(std::isfinite(x.theta) && std::isfinite(x.omega) && std::isfinite(x.i_alpha) &&
           std::isfinite(x.i_beta))) {

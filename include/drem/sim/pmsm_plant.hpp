@@ -49,13 +49,14 @@ struct MotorParams {
   /// Torque constant n_p lam_m [N m / A]: torque = n_p lam_m i_q.
   double torque_constant() const { return pole_pairs * lambda_m; }
 
-  /// Problems with the parameters, one human-readable line each; empty when usable.
+  /// Problems with the parameters, one human-readable line each, naming the field ("R must be
+  /// ..."); empty when usable.
   std::vector<std::string> validate() const {
     std::vector<std::string> problems;
     const auto positive = [&problems](double v, const char* name) {
       if (!(std::isfinite(v) && v > 0.0)) {
-        problems.push_back(std::string("motor.") + name + " must be finite and > 0 (got " +
-                           std::to_string(v) + ")");
+        problems.push_back(std::string(name) + " must be finite and > 0 (got " + std::to_string(v) +
+                           ")");
       }
     };
     positive(R, "R");
@@ -63,10 +64,10 @@ struct MotorParams {
     positive(lambda_m, "lambda_m");
     positive(j, "j");
     if (!(std::isfinite(f) && f >= 0.0)) {
-      problems.push_back("motor.f must be finite and >= 0 (got " + std::to_string(f) + ")");
+      problems.push_back("f must be finite and >= 0 (got " + std::to_string(f) + ")");
     }
     if (pole_pairs < 1) {
-      problems.push_back("motor.pole_pairs must be >= 1 (got " + std::to_string(pole_pairs) + ")");
+      problems.push_back("pole_pairs must be >= 1 (got " + std::to_string(pole_pairs) + ")");
     }
     return problems;
   }
