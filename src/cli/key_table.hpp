@@ -11,6 +11,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <functional>
 #include <span>
 #include <string>
@@ -281,6 +282,35 @@ KeyIo<Cfg> constants(Field<Cfg, dremlib::mechanical::FilterConstants<double, Max
             std::vector<double> v;
             for (int i = 0; i < f.size(); ++i) v.push_back(f[i]);
             return show_numbers(v.data(), v.size());
+          },
+          ""};
+}
+
+// An array of numbers, shown as "[a, b]".
+template <class Cfg>
+KeyIo<Cfg> numbers(Field<Cfg, std::vector<double>> field) {
+  return {[field](ConfigReader& r, const std::string& key, Cfg& c) {
+            if (const auto v = r.find<std::vector<double>>(key)) field(c) = *v;
+          },
+          [field](const Cfg& c) {
+            Cfg copy = c;
+            const std::vector<double>& v = field(copy);
+            return show_numbers(v.data(), v.size());
+          },
+          ""};
+}
+
+// A seed: an integer >= 0 ("must be >= 0" otherwise).
+template <class Cfg>
+KeyIo<Cfg> seed(Field<Cfg, std::uint64_t> field) {
+  return {[field](ConfigReader& r, const std::string& key, Cfg& c) {
+            const auto v = r.get<std::int64_t>(key, static_cast<std::int64_t>(field(c)));
+            if (v < 0) r.fail(key, "must be >= 0");
+            field(c) = static_cast<std::uint64_t>(v);
+          },
+          [field](const Cfg& c) {
+            Cfg copy = c;
+            return std::to_string(field(copy));
           },
           ""};
 }

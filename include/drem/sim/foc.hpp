@@ -56,13 +56,19 @@ enum class AntiWindup {
 };
 
 struct FocConfig {
+  /// The paper's references: a constant speed of 15 rad/s and the injection
+  /// i_d* = 0.5 sin(50 t) [A].
+  static constexpr double paper_speed_reference = 15.0;
+  static constexpr double paper_injection_amplitude = 0.5;
+  static constexpr double paper_injection_frequency = 50.0;  ///< [rad/s]
+
   PiGains speed{0.0528, 23.6871};  ///< speed loop: rad/s error -> A (i_q*)
   PiGains current{0.1601, 35.5};   ///< d and q current loops: A error -> V
   /// Speed reference w*(t) [rad/s] (mechanical).
-  std::function<double(double)> speed_reference = [](double) { return 15.0; };
+  std::function<double(double)> speed_reference = [](double) { return paper_speed_reference; };
   /// d-axis current reference i_d*(t) [A]; the paper injects 0.5 sin(50 t).
   std::function<double(double)> d_current_reference = [](double t) {
-    return 0.5 * std::sin(50.0 * t);
+    return paper_injection_amplitude * std::sin(paper_injection_frequency * t);
   };
   bool decoupling = false;  ///< add the dq cross-coupling and back-EMF feed-forward
   double voltage_limit = std::numeric_limits<double>::infinity();  ///< on |u_dq| [V]

@@ -76,11 +76,20 @@ class Trajectory {
   std::function<double(double, int)> f_;
 };
 
+/// The paper's example: a(t) = -0.5 t, b(t) = -0.2 t (coefficients in rising powers), u = 15.
+struct NomotoPaper {
+  static constexpr std::array<double, 2> a{0.0, -0.5};
+  static constexpr std::array<double, 2> b{0.0, -0.2};
+  static constexpr double u = 15.0;
+};
+
 /// The plant y' = a(t) f(y) + b(t) u(t). Defaults: the paper's example, f(y) = y|y|.
 struct NomotoParams {
-  Trajectory a = Trajectory::polynomial({0.0, -0.5});  ///< a(t) [1/rad]
-  Trajectory b = Trajectory::polynomial({0.0, -0.2});  ///< b(t) [1/s]
-  Trajectory u = Trajectory::constant(15.0);           ///< rudder u(t) [rad]
+  /// a(t) [1/rad]
+  Trajectory a = Trajectory::polynomial({NomotoPaper::a.begin(), NomotoPaper::a.end()});
+  /// b(t) [1/s]
+  Trajectory b = Trajectory::polynomial({NomotoPaper::b.begin(), NomotoPaper::b.end()});
+  Trajectory u = Trajectory::constant(NomotoPaper::u);  ///< rudder u(t) [rad]
   bool u_held = false;  ///< u piecewise constant between samples (zero-order hold)
   std::function<double(double)> f = [](double y) { return y * std::abs(y); };  ///< f(y)
 };

@@ -92,8 +92,13 @@ struct DriveConfig {
   /// Motor parameters the controller believes (n_p; L, lam_m for decoupling); default: motor.
   std::optional<MotorParams> controller_model;
   double control_rate = 20e3;  ///< f_c [Hz]: controller, inverter update and sampling rate
-  /// tau_L(t) [N m]; the paper's: 0.1 N m from t = 0.1 s.
-  std::function<double(double)> load_torque = [](double t) { return t >= 0.1 ? 0.1 : 0.0; };
+  /// The paper's load step: 0.1 N m from t = 0.1 s.
+  static constexpr double paper_load_torque = 0.1;  ///< [N m]
+  static constexpr double paper_load_time = 0.1;    ///< [s]
+  /// tau_L(t) [N m]; the paper's step by default.
+  std::function<double(double)> load_torque = [](double t) {
+    return t >= paper_load_time ? paper_load_torque : 0.0;
+  };
   PmsmState initial_state;  ///< x(0); at rest, zero current by default
   MeasurementNoise noise;   ///< none by default
   bool wrap_angle = false;  ///< report theta mod 2 pi in [0, 2 pi) (the truth stays unwrapped)

@@ -19,9 +19,11 @@
 #include <array>
 #include <cctype>
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "drem/models/timevarying/estimator.hpp"
@@ -143,24 +145,79 @@ namespace {
 
 namespace tv = dremlib::timevarying;
 
+// The generators by name, as parameter.N.generator names them.
+constexpr std::pair<const char*, dremlib::GeneratorKind> generator_names[] = {
+    {"polynomial", dremlib::GeneratorKind::polynomial},
+    {"sinusoid", dremlib::GeneratorKind::sinusoid},
+    {"exponential", dremlib::GeneratorKind::exponential}};
+
+std::string generator_name(dremlib::GeneratorKind g) {
+  for (const auto& [name, kind] : generator_names) {
+    if (kind == g) return name;
+  }
+  return "?";
+}
+
+// The [model] keys and the keys of one [[parameter]] table, with their defaults: the model's
+// (output "y", no held column) and the library's tv::Parameter<double>{}.
+struct ModelSettings {
+  std::string output = "y";
+  std::vector<std::string> held{};
+  tv::Parameter<double> parameter{};
+};
+
+// The [model] and [[parameter]] keys, one table (key_table.hpp) of their documentation and
+// defaults; make_timevarying reads them (which keys a parameter has depends on its generator).
+const KeyTable<ModelSettings>& model_table() {
+  using M = ModelSettings;
+  const auto shown = [](std::function<std::string(const M&)> show) {
+    return KeyIo<M>{nullptr, std::move(show), ""};
+  };
+  const auto number_or_required = [](double v) {
+    return std::isnan(v) ? std::string() : key_io::show_number(v);
+  };
+  static const KeyTable<M> t(
+      {
+          {"model.output", "string", "input column holding the output y", "", "",
+           shown([](const M& m) { return m.output; })},
+          {"model.held", "array of strings",
+           "input columns held between samples (a regressor of these only: zero-order hold)", "",
+           "", shown([](const M& m) {
+             std::string s;
+             for (const auto& h : m.held) s += (s.empty() ? "\"" : ", \"") + h + "\"";
+             return "[" + s + "]";
+           })},
+          {"parameter.N.name", "string", "name of parameter N (its output columns)", "", "",
+           key_io::read_by_model<M>("")},
+          {"parameter.N.regressor", "string",
+           "its regressor f_N: an input column, or an expression of input columns and t "
+           "(muparser; constants pi and deg = pi/180, e.g. delta*deg for a rudder logged in "
+           "degrees)",
+           "", "", key_io::read_by_model<M>("")},
+          {"parameter.N.generator", "string", "polynomial, sinusoid or exponential", "", "",
+           shown([](const M& m) { return generator_name(m.parameter.generator); })},
+          {"parameter.N.degree", "integer", "polynomial: the degree (>= 0)", "", "",
+           shown([](const M& m) { return std::to_string(m.parameter.degree); })},
+          {"parameter.N.omega", "number", "sinusoid: the known frequency [rad/s]", "", "",
+           shown(
+               [number_or_required](const M& m) { return number_or_required(m.parameter.omega); })},
+          {"parameter.N.rate", "number", "exponential: the known rate [1/s]", "", "",
+           shown(
+               [number_or_required](const M& m) { return number_or_required(m.parameter.rate); })},
+          {"parameter.N.offset", "boolean", "sinusoid, exponential: plus an unknown constant", "",
+           "", shown([](const M& m) {
+             return std::string(m.parameter.with_offset ? "true" : "false");
+           })},
+      },
+      M{});
+  return t;
+}
+
 // The [model] and [[parameter]] keys (read by make_timevarying), then the [estimator] keys.
 const std::vector<ConfigKey>& timevarying_keys() {
   static const std::vector<ConfigKey> keys = [] {
-    std::vector<ConfigKey> k = {
-        {"model.output", "string", "y", "input column holding the output y"},
-        {"model.held", "array of strings", "[]",
-         "input columns held between samples (a regressor of these only: zero-order hold)"},
-        {"parameter.N.name", "string", "", "name of parameter N (its output columns)"},
-        {"parameter.N.regressor", "string", "",
-         "its regressor f_N: an input column, or an expression of input columns and t (muparser; "
-         "constants pi and deg = pi/180, e.g. delta*deg for a rudder logged in degrees)"},
-        {"parameter.N.generator", "string", "polynomial", "polynomial, sinusoid or exponential"},
-        {"parameter.N.degree", "integer", "0", "polynomial: the degree (>= 0)"},
-        {"parameter.N.omega", "number", "", "sinusoid: the known frequency [rad/s]"},
-        {"parameter.N.rate", "number", "", "exponential: the known rate [1/s]"},
-        {"parameter.N.offset", "boolean", "true",
-         "sinusoid, exponential: plus an unknown constant"},
-    };
+    const auto own = model_table().docs();
+    std::vector<ConfigKey> k(own.begin(), own.end());
     for (const auto& e : timevarying_cli::estimator_table().docs()) k.push_back(e);
     return k;
   }();
@@ -327,11 +384,12 @@ class TimeVarying final : public Model {
 };
 
 std::unique_ptr<Model> make_timevarying(ConfigReader& config) {
-  const std::string output = config.get("model.output", "y");
+  const ModelSettings defaults;
+  const std::string output = config.get("model.output", defaults.output);
   if (output.empty() || output == "t") {
     config.fail("model.output", "must name the input column holding y (not 't')");
   }
-  const auto held = config.get("model.held", std::vector<std::string>{});
+  const auto held = config.get("model.held", defaults.held);
   for (const auto& h : held) {
     if (h == output) config.fail("model.held", "the output '" + output + "' cannot be held");
   }
@@ -351,19 +409,19 @@ std::unique_ptr<Model> make_timevarying(ConfigReader& config) {
     }
     names.push_back(name);
     regressors.push_back(config.require<std::string>(base + "regressor"));
-    tv::Parameter<double> p;
-    const std::string gen = config.get(base + "generator", "polynomial");
+    tv::Parameter<double> p = defaults.parameter;
+    const std::string gen = config.get(base + "generator", generator_name(p.generator));
     if (gen == "polynomial") {
       p.generator = dremlib::GeneratorKind::polynomial;
-      p.degree = config.get(base + "degree", 0);
+      p.degree = config.get(base + "degree", p.degree);
     } else if (gen == "sinusoid") {
       p.generator = dremlib::GeneratorKind::sinusoid;
       p.omega = config.get(base + "omega", p.omega);  // absent: validate() names the key
-      p.with_offset = config.get(base + "offset", true);
+      p.with_offset = config.get(base + "offset", p.with_offset);
     } else if (gen == "exponential") {
       p.generator = dremlib::GeneratorKind::exponential;
       p.rate = config.get(base + "rate", p.rate);
-      p.with_offset = config.get(base + "offset", true);
+      p.with_offset = config.get(base + "offset", p.with_offset);
     } else {
       config.fail(base + "generator",
                   "must be \"polynomial\", \"sinusoid\" or \"exponential\", got \"" + gen + "\"");

@@ -5,12 +5,14 @@
 // t0 = 1, prior = (0, 0, 1), at 10 kHz). Figures: the analogues of the paper's figures 1-4
 // (signal, theta errors, A and w0 against truth) and the relative errors on a log scale.
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <stdexcept>
 
 #include "compare_records.hpp"
 #include "drem/models/chirp/estimator.hpp"
 #include "drem/sim/chirp.hpp"
+#include "key_table.hpp"
 #include "models/chirp.hpp"
 #include "scenario.hpp"
 #include "text.hpp"
@@ -19,20 +21,54 @@ namespace dremcli {
 
 namespace {
 
+// What the scenario runs besides the estimator: the signal (dremlib::sim::PowerLawChirp, whose
+// defaults are the paper's), its sampling and noise, and how much of it is written.
+struct ChirpRun {
+  dremlib::sim::PowerLawChirp signal{};
+  double t0 = dremlib::chirp::Config<double>{}.t0;  // the estimator's t0
+  double t_end = 8.0;
+  double rate = 10000.0;
+  double noise_sd = 0.0;
+  std::uint64_t seed = 1;
+  std::int64_t every = 10;
+};
+
+// The scenario's own keys, one table (key_table.hpp): the defaults are ChirpRun{}'s.
+const KeyTable<ChirpRun>& run_table() {
+  namespace io = key_io;
+  using R = ChirpRun;
+  static const KeyTable<R> t(
+      {
+          {"signal.n", "number", "exponent of the phase w0 t^n, > 1", "", "",
+           io::value<R, double>([](R& r) -> double& { return r.signal.n; })},
+          {"signal.A", "number", "amplitude", "", "",
+           io::value<R, double>([](R& r) -> double& { return r.signal.A; })},
+          {"signal.omega0", "number", "frequency coefficient w0", "", "",
+           io::value<R, double>([](R& r) -> double& { return r.signal.omega0; })},
+          {"signal.phi", "number", "phase [rad]", "", "",
+           io::value<R, double>([](R& r) -> double& { return r.signal.phi; })},
+          {"signal.t0", "number", "first sample and the estimator's t0 [s]", "", "",
+           io::value<R, double>([](R& r) -> double& { return r.t0; })},
+          {"signal.t_end", "number", "last sample [s]", "", "",
+           io::value<R, double>([](R& r) -> double& { return r.t_end; })},
+          {"signal.rate", "number", "samples per second", "", "",
+           io::value<R, double>([](R& r) -> double& { return r.rate; })},
+          {"noise.sd", "number", "standard deviation of white Gaussian noise on y", "", "",
+           io::value<R, double>([](R& r) -> double& { return r.noise_sd; })},
+          {"noise.seed", "integer", "seed of the noise", "", "",
+           io::seed<R>([](R& r) -> std::uint64_t& { return r.seed; })},
+          {"output.every", "integer", "write every N-th sample to estimates.csv", "", "",
+           io::value<R, std::int64_t>([](R& r) -> std::int64_t& { return r.every; })},
+      },
+      R{});
+  return t;
+}
+
+// The scenario's keys, then the estimator's ([estimator], as `drem estimate chirp`).
 const std::vector<ConfigKey>& chirp_scenario_keys() {
   static const std::vector<ConfigKey> keys = [] {
-    std::vector<ConfigKey> k = {
-        {"signal.n", "number", "3", "exponent of the phase w0 t^n, > 1"},
-        {"signal.A", "number", "1.5", "amplitude"},
-        {"signal.omega0", "number", "2.1", "frequency coefficient w0"},
-        {"signal.phi", "number", "0", "phase [rad]"},
-        {"signal.t0", "number", "1", "first sample and the estimator's t0 [s]"},
-        {"signal.t_end", "number", "8", "last sample [s]"},
-        {"signal.rate", "number", "10000", "samples per second"},
-        {"noise.sd", "number", "0", "standard deviation of white Gaussian noise on y"},
-        {"noise.seed", "integer", "1", "seed of the noise"},
-        {"output.every", "integer", "10", "write every N-th sample to estimates.csv"},
-    };
+    const auto own = run_table().docs();
+    std::vector<ConfigKey> k(own.begin(), own.end());
     for (const auto& e : chirp_cli::estimator_docs()) k.push_back(e);
     return k;
   }();
@@ -169,17 +205,11 @@ class ChirpScenario final : public Simulation {
 };
 
 std::unique_ptr<Simulation> make_chirp_scenario(ConfigReader& config) {
-  dremlib::sim::PowerLawChirp sig;
-  sig.n = config.get("signal.n", 3.0);
-  sig.A = config.get("signal.A", 1.5);
-  sig.omega0 = config.get("signal.omega0", 2.1);
-  sig.phi = config.get("signal.phi", 0.0);
-  const double t0 = config.get("signal.t0", 1.0);
-  const double t_end = config.get("signal.t_end", 8.0);
-  const double rate = config.get("signal.rate", 10000.0);
-  const double noise_sd = config.get("noise.sd", 0.0);
-  const auto seed = config.get("noise.seed", std::int64_t{1});
-  const auto every = config.get("output.every", std::int64_t{10});
+  ChirpRun run;
+  run_table().read(config, "", run);
+  const dremlib::sim::PowerLawChirp& sig = run.signal;
+  const double t0 = run.t0, t_end = run.t_end, rate = run.rate, noise_sd = run.noise_sd;
+  const std::int64_t every = run.every;
   if (!(sig.A > 0) || !std::isfinite(sig.A))
     config.fail("signal.A", "must be positive, got " + format_number(sig.A));
   if (!(sig.omega0 > 0) || !std::isfinite(sig.omega0))
@@ -191,16 +221,14 @@ std::unique_ptr<Simulation> make_chirp_scenario(ConfigReader& config) {
     config.fail("signal.rate", "must be positive, got " + format_number(rate));
   if (!(noise_sd >= 0) || !std::isfinite(noise_sd))
     config.fail("noise.sd", "must be >= 0, got " + format_number(noise_sd));
-  if (seed < 0) config.fail("noise.seed", "must be >= 0");
   if (every < 1) config.fail("output.every", "must be >= 1");
   dremlib::chirp::Config<double> cfg;
   cfg.n = sig.n;
   cfg.t0 = t0;
   chirp_cli::read_estimator(config, cfg);
   chirp_cli::check(config, cfg);  // signal.n and signal.t0 as the estimator sees them
-  return std::make_unique<ChirpScenario>(sig, t0, t_end, rate, noise_sd,
-                                         static_cast<std::uint64_t>(seed), static_cast<long>(every),
-                                         cfg);
+  return std::make_unique<ChirpScenario>(sig, t0, t_end, rate, noise_sd, run.seed,
+                                         static_cast<long>(every), cfg);
 }
 
 }  // namespace

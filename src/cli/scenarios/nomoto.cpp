@@ -17,6 +17,7 @@
 #include "compare_records.hpp"
 #include "drem/models/timevarying/estimator.hpp"
 #include "drem/sim/nomoto.hpp"
+#include "key_table.hpp"
 #include "models/timevarying.hpp"
 #include "scenario.hpp"
 #include "text.hpp"
@@ -27,20 +28,52 @@ namespace {
 
 namespace tv = dremlib::timevarying;
 
+// What the scenario runs besides the estimator: the plant's polynomials and constant rudder
+// (the paper's, dremlib::sim::NomotoPaper), the run (dremlib::sim::NomotoRun: y0, duration, rate,
+// noise) and how much of it is written.
+struct NomotoSettings {
+  std::vector<double> a{dremlib::sim::NomotoPaper::a.begin(), dremlib::sim::NomotoPaper::a.end()};
+  std::vector<double> b{dremlib::sim::NomotoPaper::b.begin(), dremlib::sim::NomotoPaper::b.end()};
+  double u = dremlib::sim::NomotoPaper::u;
+  dremlib::sim::NomotoRun run{};
+  std::int64_t every = 1;
+};
+
+// The scenario's own keys, one table (key_table.hpp): the defaults are NomotoSettings{}'s.
+const KeyTable<NomotoSettings>& settings_table() {
+  namespace io = key_io;
+  using N = NomotoSettings;
+  static const KeyTable<N> t(
+      {
+          {"plant.a", "array of numbers",
+           "a(t) = a0 + a1 t + ...: coefficients in rising powers (sets the degree estimated)", "",
+           "", io::numbers<N>([](N& n) -> std::vector<double>& { return n.a; })},
+          {"plant.b", "array of numbers", "b(t) likewise", "", "",
+           io::numbers<N>([](N& n) -> std::vector<double>& { return n.b; })},
+          {"plant.u", "number", "rudder u (constant)", "", "",
+           io::value<N, double>([](N& n) -> double& { return n.u; })},
+          {"plant.y0", "number", "y(0), the initial yaw rate", "", "",
+           io::value<N, double>([](N& n) -> double& { return n.run.y0; })},
+          {"duration", "number", "simulated time [s]", "", "",
+           io::value<N, double>([](N& n) -> double& { return n.run.duration; })},
+          {"rate", "number", "samples per second", "", "",
+           io::value<N, double>([](N& n) -> double& { return n.run.rate; })},
+          {"noise.sd", "number", "standard deviation of white Gaussian noise on the measured y", "",
+           "", io::value<N, double>([](N& n) -> double& { return n.run.noise_std; })},
+          {"noise.seed", "integer", "seed of the noise", "", "",
+           io::seed<N>([](N& n) -> std::uint64_t& { return n.run.seed; })},
+          {"output.every", "integer", "write every N-th sample to estimates.csv", "", "",
+           io::value<N, std::int64_t>([](N& n) -> std::int64_t& { return n.every; })},
+      },
+      N{});
+  return t;
+}
+
+// The scenario's keys, then the estimator's ([estimator], as `drem estimate timevarying`).
 const std::vector<ConfigKey>& nomoto_keys() {
   static const std::vector<ConfigKey> keys = [] {
-    std::vector<ConfigKey> k = {
-        {"plant.a", "array of numbers", "[0, -0.5]",
-         "a(t) = a0 + a1 t + ...: coefficients in rising powers (sets the degree estimated)"},
-        {"plant.b", "array of numbers", "[0, -0.2]", "b(t) likewise"},
-        {"plant.u", "number", "15", "rudder u (constant)"},
-        {"plant.y0", "number", "0", "y(0), the initial yaw rate"},
-        {"duration", "number", "10", "simulated time [s]"},
-        {"rate", "number", "1000", "samples per second"},
-        {"noise.sd", "number", "0", "standard deviation of white Gaussian noise on the measured y"},
-        {"noise.seed", "integer", "1", "seed of the noise"},
-        {"output.every", "integer", "1", "write every N-th sample to estimates.csv"},
-    };
+    const auto own = settings_table().docs();
+    std::vector<ConfigKey> k(own.begin(), own.end());
     for (const auto& e : timevarying_cli::estimator_table().docs()) k.push_back(e);
     return k;
   }();
@@ -174,9 +207,10 @@ class NomotoScenario final : public Simulation {
 };
 
 std::unique_ptr<Simulation> make_nomoto(ConfigReader& config) {
-  dremlib::sim::NomotoRun run;
-  const auto a = config.get("plant.a", std::vector<double>{0.0, -0.5});
-  const auto b = config.get("plant.b", std::vector<double>{0.0, -0.2});
+  NomotoSettings settings;
+  settings_table().read(config, "", settings);
+  const std::vector<double>& a = settings.a;
+  const std::vector<double>& b = settings.b;
   for (const auto& [key, c] : {std::pair{"plant.a", &a}, std::pair{"plant.b", &b}}) {
     if (c->empty() || c->size() > 4) {
       config.fail(key, "needs 1 to 4 coefficients (a polynomial of degree 0 to 3)");
@@ -185,17 +219,11 @@ std::unique_ptr<Simulation> make_nomoto(ConfigReader& config) {
       if (!std::isfinite(v)) config.fail(key, "every coefficient must be finite");
     }
   }
+  dremlib::sim::NomotoRun run = settings.run;
   run.plant.a = dremlib::sim::Trajectory::polynomial(a);
   run.plant.b = dremlib::sim::Trajectory::polynomial(b);
-  run.plant.u = dremlib::sim::Trajectory::constant(config.get("plant.u", 15.0));
-  run.y0 = config.get("plant.y0", 0.0);
-  run.duration = config.get("duration", 10.0);
-  run.rate = config.get("rate", 1000.0);
-  run.noise_std = config.get("noise.sd", 0.0);
-  const std::int64_t seed = config.get("noise.seed", std::int64_t{1});
-  if (seed < 0) config.fail("noise.seed", "must be >= 0");
-  run.seed = static_cast<std::uint64_t>(seed);
-  const auto every = config.get("output.every", std::int64_t{1});
+  run.plant.u = dremlib::sim::Trajectory::constant(settings.u);
+  const std::int64_t every = settings.every;
   if (every < 1) config.fail("output.every", "must be at least 1");
   if (!(std::isfinite(run.y0))) config.fail("plant.y0", "must be finite");
   if (!(std::isfinite(run.duration) && run.duration > 0)) {
@@ -205,7 +233,7 @@ std::unique_ptr<Simulation> make_nomoto(ConfigReader& config) {
   if (!(std::isfinite(run.noise_std) && run.noise_std >= 0)) {
     config.fail("noise.sd", "must be finite and >= 0");
   }
-  if (!std::isfinite(config.get("plant.u", 15.0))) config.fail("plant.u", "must be finite");
+  if (!std::isfinite(settings.u)) config.fail("plant.u", "must be finite");
   tv::Config<double> cfg;
   cfg.add(tv::Parameter<double>::polynomial(static_cast<int>(a.size()) - 1));
   cfg.add(tv::Parameter<double>::polynomial(static_cast<int>(b.size()) - 1));

@@ -4,6 +4,7 @@
 // (include/drem/sim/pmsm_drive.hpp), and the PMSM estimator on the samples. Figures: the paper's
 // figure (speed; norms of both stages' errors, log scale) and the relative error of each estimate.
 #include <cmath>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -11,6 +12,7 @@
 #include "compare_records.hpp"
 #include "drem/models/pmsm/estimator.hpp"
 #include "drem/sim/pmsm_drive.hpp"
+#include "key_table.hpp"
 #include "models/pmsm.hpp"
 #include "scenario.hpp"
 #include "text.hpp"
@@ -19,35 +21,89 @@ namespace dremcli {
 
 namespace {
 
+namespace sim = dremlib::sim;
+
+// What the scenario runs besides the estimator: the paper's drive (sim::DriveConfig::paper()),
+// its references and load step as numbers (the library's defaults, sim::FocConfig and
+// sim::DriveConfig), the simulated time and how much of it is written.
+struct PmsmRun {
+  sim::DriveConfig drive = sim::DriveConfig::paper();
+  double duration = 1.0;
+  std::int64_t every = 10;
+  double speed_reference = sim::FocConfig::paper_speed_reference;
+  double injection_amplitude = sim::FocConfig::paper_injection_amplitude;
+  double injection_frequency = sim::FocConfig::paper_injection_frequency;
+  double load_torque = sim::DriveConfig::paper_load_torque;
+  double load_time = sim::DriveConfig::paper_load_time;
+};
+
+// A number of the run.
+Key<PmsmRun> number(std::string key, std::string help, double& (*field)(PmsmRun&)) {
+  return {std::move(key), "number", std::move(help), "", "", key_io::value<PmsmRun, double>(field)};
+}
+
+// The scenario's own keys, one table (key_table.hpp): the defaults are PmsmRun{}'s.
+const KeyTable<PmsmRun>& run_table() {
+  namespace io = key_io;
+  using R = PmsmRun;
+  static const KeyTable<R> t(
+      {
+          number("duration", "simulated time [s]", [](R& r) -> double& { return r.duration; }),
+          number("rate", "control and sampling rate [Hz]",
+                 [](R& r) -> double& { return r.drive.control_rate; }),
+          {"every", "integer", "write every N-th sample (the estimator sees all of them)", "", "",
+           io::value<R, std::int64_t>([](R& r) -> std::int64_t& { return r.every; })},
+          number("motor.R", "stator resistance [Ohm]",
+                 [](R& r) -> double& { return r.drive.motor.R; }),
+          number("motor.L", "stator inductance [H]",
+                 [](R& r) -> double& { return r.drive.motor.L; }),
+          number("motor.lambda_m", "magnet flux linkage [Wb]",
+                 [](R& r) -> double& { return r.drive.motor.lambda_m; }),
+          {"motor.pole_pairs", "integer", "pole pairs", "", "",
+           io::value<R, int>([](R& r) -> int& { return r.drive.motor.pole_pairs; })},
+          number("motor.j", "rotor inertia [kg m^2]",
+                 [](R& r) -> double& { return r.drive.motor.j; }),
+          number("motor.f", "viscous friction [N m s]",
+                 [](R& r) -> double& { return r.drive.motor.f; }),
+          number("control.speed_kp", "speed PI kp [A s/rad]",
+                 [](R& r) -> double& { return r.drive.foc.speed.kp; }),
+          number("control.speed_ki", "speed PI ki [A/rad]",
+                 [](R& r) -> double& { return r.drive.foc.speed.ki; }),
+          number("control.current_kp", "current PI kp [V/A]",
+                 [](R& r) -> double& { return r.drive.foc.current.kp; }),
+          number("control.current_ki", "current PI ki [V/(A s)]",
+                 [](R& r) -> double& { return r.drive.foc.current.ki; }),
+          {"control.decoupling", "boolean", "dq decoupling feed-forward", "", "",
+           io::value<R, bool>([](R& r) -> bool& { return r.drive.foc.decoupling; })},
+          number("control.speed_reference", "speed reference [rad/s]",
+                 [](R& r) -> double& { return r.speed_reference; }),
+          number("control.injection_amplitude", "i_d* = a sin(w t): a [A]",
+                 [](R& r) -> double& { return r.injection_amplitude; }),
+          number("control.injection_frequency", "w [rad/s]",
+                 [](R& r) -> double& { return r.injection_frequency; }),
+          number("load.torque", "load torque [N m]", [](R& r) -> double& { return r.load_torque; }),
+          number("load.time", "applied from [s]", [](R& r) -> double& { return r.load_time; }),
+          number("noise.current", "uniform noise +-a on each current [A]",
+                 [](R& r) -> double& { return r.drive.noise.current; }),
+          number("noise.voltage", "uniform noise +-b on each voltage [V]",
+                 [](R& r) -> double& { return r.drive.noise.voltage; }),
+          number("noise.voltage_scale", "the estimator sees s u",
+                 [](R& r) -> double& { return r.drive.noise.voltage_scale; }),
+          {"noise.seed", "integer", "seed of the noise", "", "",
+           io::seed<R>([](R& r) -> std::uint64_t& { return r.drive.noise.seed; })},
+          {"angle_wrapped", "boolean", "report the angle wrapped to [0, 2 pi)", "", "",
+           io::value<R, bool>([](R& r) -> bool& { return r.drive.wrap_angle; })},
+      },
+      R{});
+  return t;
+}
+
+// The scenario's keys, then the estimator's under "estimator." (as `drem estimate pmsm`).
 const std::vector<ConfigKey>& scenario_keys() {
   static std::vector<std::string> storage;
   static const std::vector<ConfigKey> keys = [] {
-    std::vector<ConfigKey> k = {
-        {"duration", "number", "1.0", "simulated time [s]"},
-        {"rate", "number", "100000", "control and sampling rate [Hz]"},
-        {"every", "integer", "10", "write every N-th sample (the estimator sees all of them)"},
-        {"motor.R", "number", "8.875", "stator resistance [Ohm]"},
-        {"motor.L", "number", "0.04003", "stator inductance [H]"},
-        {"motor.lambda_m", "number", "0.2086", "magnet flux linkage [Wb]"},
-        {"motor.pole_pairs", "integer", "5", "pole pairs"},
-        {"motor.j", "number", "6e-5", "rotor inertia [kg m^2]"},
-        {"motor.f", "number", "0.05", "viscous friction [N m s]"},
-        {"control.speed_kp", "number", "0.0528", "speed PI kp [A s/rad]"},
-        {"control.speed_ki", "number", "23.6871", "speed PI ki [A/rad]"},
-        {"control.current_kp", "number", "0.1601", "current PI kp [V/A]"},
-        {"control.current_ki", "number", "35.5", "current PI ki [V/(A s)]"},
-        {"control.decoupling", "boolean", "false", "dq decoupling feed-forward"},
-        {"control.speed_reference", "number", "15", "speed reference [rad/s]"},
-        {"control.injection_amplitude", "number", "0.5", "i_d* = a sin(w t): a [A]"},
-        {"control.injection_frequency", "number", "50", "w [rad/s]"},
-        {"load.torque", "number", "0.1", "load torque [N m]"},
-        {"load.time", "number", "0.1", "applied from [s]"},
-        {"noise.current", "number", "0.05", "uniform noise +-a on each current [A]"},
-        {"noise.voltage", "number", "0.1", "uniform noise +-b on each voltage [V]"},
-        {"noise.voltage_scale", "number", "0.99", "the estimator sees s u"},
-        {"noise.seed", "integer", "1", "seed of the noise"},
-        {"angle_wrapped", "boolean", "false", "report the angle wrapped to [0, 2 pi)"},
-    };
+    const auto own = run_table().docs();
+    std::vector<ConfigKey> k(own.begin(), own.end());
     for (const auto& e : pmsm_keys::prefixed("estimator.", storage)) k.push_back(e);
     return k;
   }();
@@ -163,9 +219,11 @@ class PmsmScenario final : public Simulation {
 };
 
 std::unique_ptr<Simulation> make_pmsm_scenario(ConfigReader& r) {
-  const double duration = r.get("duration", 1.0);
-  const double rate = r.get("rate", 100e3);
-  const auto every = r.get<std::int64_t>("every", 10);
+  PmsmRun run;
+  run_table().read(r, "", run);
+  const double duration = run.duration;
+  const double rate = run.drive.control_rate;
+  const std::int64_t every = run.every;
   if (!(duration > 0 && std::isfinite(duration))) {
     r.fail("duration", "must be positive, got " + format_number(duration));
   }
@@ -174,33 +232,16 @@ std::unique_ptr<Simulation> make_pmsm_scenario(ConfigReader& r) {
   }
   if (every < 1) r.fail("every", "must be at least 1, got " + std::to_string(every));
 
-  dremlib::sim::DriveConfig d = dremlib::sim::DriveConfig::paper();
-  d.control_rate = rate;
-  auto& m = d.motor;
-  m.R = r.get("motor.R", m.R);
-  m.L = r.get("motor.L", m.L);
-  m.lambda_m = r.get("motor.lambda_m", m.lambda_m);
-  m.pole_pairs = r.get("motor.pole_pairs", m.pole_pairs);
-  m.j = r.get("motor.j", m.j);
-  m.f = r.get("motor.f", m.f);
-  d.foc.speed.kp = r.get("control.speed_kp", d.foc.speed.kp);
-  d.foc.speed.ki = r.get("control.speed_ki", d.foc.speed.ki);
-  d.foc.current.kp = r.get("control.current_kp", d.foc.current.kp);
-  d.foc.current.ki = r.get("control.current_ki", d.foc.current.ki);
-  d.foc.decoupling = r.get("control.decoupling", d.foc.decoupling);
-  const double w_ref = r.get("control.speed_reference", 15.0);
-  const double a = r.get("control.injection_amplitude", 0.5);
-  const double w_inj = r.get("control.injection_frequency", 50.0);
+  sim::DriveConfig d = run.drive;
+  const auto& m = d.motor;
+  const double w_ref = run.speed_reference;
+  const double a = run.injection_amplitude;
+  const double w_inj = run.injection_frequency;
   d.foc.speed_reference = [w_ref](double) { return w_ref; };
   d.foc.d_current_reference = [a, w_inj](double t) { return a * std::sin(w_inj * t); };
-  const double load = r.get("load.torque", 0.1);
-  const double load_time = r.get("load.time", 0.1);
+  const double load = run.load_torque;
+  const double load_time = run.load_time;
   d.load_torque = [load, load_time](double t) { return t >= load_time ? load : 0.0; };
-  d.noise.current = r.get("noise.current", d.noise.current);
-  d.noise.voltage = r.get("noise.voltage", d.noise.voltage);
-  d.noise.voltage_scale = r.get("noise.voltage_scale", d.noise.voltage_scale);
-  d.noise.seed = static_cast<std::uint64_t>(r.get<std::int64_t>("noise.seed", 1));
-  d.wrap_angle = r.get("angle_wrapped", false);
   const auto problems = d.validate();
   if (!problems.empty()) {
     std::string text;

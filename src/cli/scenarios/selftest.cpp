@@ -5,7 +5,9 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
+#include "key_table.hpp"
 #include "scenario.hpp"
 #include "text.hpp"
 
@@ -13,12 +15,34 @@ namespace dremcli {
 
 namespace {
 
-constexpr ConfigKey selftest_keys[] = {
-    {"duration", "number", "1.0", "simulated time [s]"},
-    {"rate", "number", "1000", "samples per second"},
-    {"tau", "number", "0.1", "time constant of p_hat [s]"},
-    {"fail_at", "number", "none", "throw at this time (tests the failure path)"},
+struct SelfTestRun {
+  double duration = 1.0;
+  double rate = 1000.0;
+  double tau = 0.1;
+  double fail_at = std::numeric_limits<double>::infinity();
 };
+
+// The keys, one table (key_table.hpp): the defaults are SelfTestRun{}'s.
+const KeyTable<SelfTestRun>& selftest_table() {
+  namespace io = key_io;
+  using R = SelfTestRun;
+  KeyIo<R> fail_at = io::value<R, double>([](R& r) -> double& { return r.fail_at; });
+  fail_at.show = [](const R& r) {
+    return std::isinf(r.fail_at) ? std::string("none") : io::show_number(r.fail_at);
+  };
+  static const KeyTable<R> t(
+      {
+          {"duration", "number", "simulated time [s]", "", "",
+           io::value<R, double>([](R& r) -> double& { return r.duration; })},
+          {"rate", "number", "samples per second", "", "",
+           io::value<R, double>([](R& r) -> double& { return r.rate; })},
+          {"tau", "number", "time constant of p_hat [s]", "", "",
+           io::value<R, double>([](R& r) -> double& { return r.tau; })},
+          {"fail_at", "number", "throw at this time (tests the failure path)", "", "", fail_at},
+      },
+      R{});
+  return t;
+}
 
 class SelfTest final : public Simulation {
  public:
@@ -79,10 +103,9 @@ class SelfTest final : public Simulation {
 };
 
 std::unique_ptr<Simulation> make_selftest(ConfigReader& config) {
-  const double duration = config.get("duration", 1.0);
-  const double rate = config.get("rate", 1000.0);
-  const double tau = config.get("tau", 0.1);
-  const double fail_at = config.get("fail_at", std::numeric_limits<double>::infinity());
+  SelfTestRun r;
+  selftest_table().read(config, "", r);
+  const double duration = r.duration, rate = r.rate, tau = r.tau, fail_at = r.fail_at;
   if (!(duration > 0)) config.fail("duration", "must be positive, got " + format_number(duration));
   if (!(rate > 0)) config.fail("rate", "must be positive, got " + format_number(rate));
   if (!(tau > 0)) config.fail("tau", "must be positive, got " + format_number(tau));
@@ -95,7 +118,7 @@ const ScenarioAdapter& selftest_scenario() {
   static const ScenarioAdapter adapter{
       .name = "selftest",
       .summary = "estimates with a known course, for testing the simulate framework",
-      .keys = selftest_keys,
+      .keys = selftest_table().docs(),
       .make = make_selftest,
       .hidden = true,
   };
