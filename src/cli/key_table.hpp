@@ -6,7 +6,8 @@
 //
 // The one table serves `drem estimate|simulate|compare` (reading, --help, "did you mean"), the
 // Python module (python/src: it exports the rows and reads a dict through the same readers) and
-// the fuzzers. A key that was renamed is listed under renamed(): its old name is still accepted,
+// the fuzzers. A scenario's own keys are one table too (src/cli/scenarios/NAME.cpp), over a
+// struct whose defaults are the simulator's (include/drem/sim). A key that was renamed is listed under renamed(): its old name is still accepted,
 // with a deprecation warning naming the new one (ConfigReader::accept_old_name).
 #pragma once
 

@@ -16,7 +16,7 @@ constexpr bool asserts_on = false;
 #endif
 
 int evaluations = 0;
-bool counted(bool value) {
+[[maybe_unused]] bool counted(bool value) {
   ++evaluations;
   return value;
 }
