@@ -7,8 +7,9 @@
 // The one table serves `drem estimate|simulate|compare` (reading, --help, "did you mean"), the
 // Python module (python/src: it exports the rows and reads a dict through the same readers) and
 // the fuzzers. A scenario's own keys are one table too (src/cli/scenarios/NAME.cpp), over a
-// struct whose defaults are the simulator's (include/drem/sim). A key that was renamed is listed under renamed(): its old name is still accepted,
-// with a deprecation warning naming the new one (ConfigReader::accept_old_name).
+// struct whose defaults are the simulator's (include/drem/sim). A key that was renamed is listed
+// under renamed(): its old name is still accepted, with a deprecation warning naming the new one
+// (ConfigReader::accept_old_name).
 #pragma once
 
 #include <Eigen/Core>
@@ -148,6 +149,14 @@ class KeyTable {
   std::vector<std::string> defaults_;
   std::vector<ConfigKey> docs_;
 };
+
+// Two tables' documentation as one list: a scenario's own keys, then its estimator's.
+inline std::vector<ConfigKey> joined(std::span<const ConfigKey> first,
+                                     std::span<const ConfigKey> then) {
+  std::vector<ConfigKey> out(first.begin(), first.end());
+  out.insert(out.end(), then.begin(), then.end());
+  return out;
+}
 
 // The keys of a part of a Config (a member: the PMSM model's stage1.drem) as keys of the whole:
 // names under prefix, fields under scope (the name validate() gives the part; empty: none).

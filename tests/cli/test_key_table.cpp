@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <drem/common.hpp>
+#include <drem/sim/chirp.hpp>
+#include <drem/sim/nomoto.hpp>
+#include <drem/sim/pmsm_drive.hpp>
 #include <functional>
 #include <string>
 #include <vector>
@@ -12,7 +15,9 @@
 #include "key_table.hpp"
 #include "models/chirp.hpp"
 #include "models/pmsm.hpp"
+#include "registry.hpp"
 #include "run_drem.hpp"
+#include "text.hpp"
 
 namespace {
 
@@ -158,6 +163,34 @@ TEST(CliKeyTable, chirp_keys_have_python_aliases_and_library_field_names) {
     EXPECT_EQ(k.alias, k.key.substr(k.key.find('.') + 1)) << k.key;
     EXPECT_EQ(k.field, k.alias) << k.key;
   }
+}
+
+// The scenarios' tables: the defaults --help lists are the simulators' own.
+TEST(CliKeyTable, scenario_defaults_are_the_simulators_own) {
+  const auto default_of = [](std::string_view scenario, std::string_view key) {
+    for (const auto& k : dremcli::find_scenario(scenario)->keys) {
+      if (k.key == key) return std::string(k.default_value);
+    }
+    return std::string("(no such key)");
+  };
+  using dremcli::format_number;
+  const dremlib::sim::DriveConfig drive = dremlib::sim::DriveConfig::paper();
+  EXPECT_EQ(default_of("pmsm", "motor.R"), format_number(drive.motor.R));
+  EXPECT_EQ(default_of("pmsm", "motor.j"), format_number(drive.motor.j));
+  EXPECT_EQ(default_of("pmsm", "rate"), format_number(drive.control_rate));
+  EXPECT_EQ(default_of("pmsm", "noise.voltage_scale"), format_number(drive.noise.voltage_scale));
+  EXPECT_EQ(default_of("pmsm", "control.speed_ki"), format_number(drive.foc.speed.ki));
+  EXPECT_EQ(default_of("pmsm", "control.speed_reference"),
+            format_number(drive.foc.speed_reference(0.0)));
+  EXPECT_EQ(default_of("pmsm", "load.torque"), format_number(drive.load_torque(1.0)));
+  EXPECT_EQ(default_of("chirp", "signal.omega0"),
+            format_number(dremlib::sim::PowerLawChirp{}.omega0));
+  const dremlib::sim::NomotoRun run;
+  EXPECT_EQ(default_of("nomoto", "rate"), format_number(run.rate));
+  EXPECT_EQ(default_of("nomoto", "plant.a"), "[0, -0.5]");
+  EXPECT_EQ(run.plant.a(2.0), -1.0);  // the same a(t) = -0.5 t
+  EXPECT_EQ(default_of("nomoto", "plant.u"), format_number(run.plant.u(0.0)));
+  EXPECT_EQ(default_of("nomoto", "estimator.prior"), "zeros");
 }
 
 }  // namespace

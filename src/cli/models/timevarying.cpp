@@ -215,12 +215,8 @@ const KeyTable<ModelSettings>& model_table() {
 
 // The [model] and [[parameter]] keys (read by make_timevarying), then the [estimator] keys.
 const std::vector<ConfigKey>& timevarying_keys() {
-  static const std::vector<ConfigKey> keys = [] {
-    const auto own = model_table().docs();
-    std::vector<ConfigKey> k(own.begin(), own.end());
-    for (const auto& e : timevarying_cli::estimator_table().docs()) k.push_back(e);
-    return k;
-  }();
+  static const std::vector<ConfigKey> keys =
+      joined(model_table().docs(), timevarying_cli::estimator_table().docs());
   return keys;
 }
 

@@ -66,12 +66,8 @@ const KeyTable<ChirpRun>& run_table() {
 
 // The scenario's keys, then the estimator's ([estimator], as `drem estimate chirp`).
 const std::vector<ConfigKey>& chirp_scenario_keys() {
-  static const std::vector<ConfigKey> keys = [] {
-    const auto own = run_table().docs();
-    std::vector<ConfigKey> k(own.begin(), own.end());
-    for (const auto& e : chirp_cli::estimator_docs()) k.push_back(e);
-    return k;
-  }();
+  static const std::vector<ConfigKey> keys =
+      joined(run_table().docs(), chirp_cli::estimator_docs());
   return keys;
 }
 

@@ -71,12 +71,8 @@ const KeyTable<NomotoSettings>& settings_table() {
 
 // The scenario's keys, then the estimator's ([estimator], as `drem estimate timevarying`).
 const std::vector<ConfigKey>& nomoto_keys() {
-  static const std::vector<ConfigKey> keys = [] {
-    const auto own = settings_table().docs();
-    std::vector<ConfigKey> k(own.begin(), own.end());
-    for (const auto& e : timevarying_cli::estimator_table().docs()) k.push_back(e);
-    return k;
-  }();
+  static const std::vector<ConfigKey> keys =
+      joined(settings_table().docs(), timevarying_cli::estimator_table().docs());
   return keys;
 }
 

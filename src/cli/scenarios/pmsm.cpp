@@ -101,12 +101,8 @@ const KeyTable<PmsmRun>& run_table() {
 // The scenario's keys, then the estimator's under "estimator." (as `drem estimate pmsm`).
 const std::vector<ConfigKey>& scenario_keys() {
   static std::vector<std::string> storage;
-  static const std::vector<ConfigKey> keys = [] {
-    const auto own = run_table().docs();
-    std::vector<ConfigKey> k(own.begin(), own.end());
-    for (const auto& e : pmsm_keys::prefixed("estimator.", storage)) k.push_back(e);
-    return k;
-  }();
+  static const std::vector<ConfigKey> keys =
+      joined(run_table().docs(), pmsm_keys::prefixed("estimator.", storage));
   return keys;
 }
 
