@@ -6,11 +6,14 @@
 //
 // The one table serves `drem estimate|simulate|compare` (reading, --help, "did you mean"), the
 // Python module (python/src: it exports the rows and reads a dict through the same readers) and
-// the fuzzers. A key that was renamed is listed under renamed(): its old name is still accepted,
-// with a deprecation warning naming the new one (ConfigReader::accept_old_name).
+// the fuzzers. A scenario's own keys are one table too (src/cli/scenarios/NAME.cpp), over a
+// struct whose defaults are the simulator's (include/drem/sim). A key that was renamed is listed
+// under renamed(): its old name is still accepted, with a deprecation warning naming the new one
+// (ConfigReader::accept_old_name).
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <functional>
 #include <span>
 #include <string>
@@ -147,6 +150,14 @@ class KeyTable {
   std::vector<ConfigKey> docs_;
 };
 
+// Two tables' documentation as one list: a scenario's own keys, then its estimator's.
+inline std::vector<ConfigKey> joined(std::span<const ConfigKey> first,
+                                     std::span<const ConfigKey> then) {
+  std::vector<ConfigKey> out(first.begin(), first.end());
+  out.insert(out.end(), then.begin(), then.end());
+  return out;
+}
+
 // The keys of a part of a Config (a member: the PMSM model's stage1.drem) as keys of the whole:
 // names under prefix, fields under scope (the name validate() gives the part; empty: none).
 template <class Outer, class Inner>
@@ -281,6 +292,35 @@ KeyIo<Cfg> constants(Field<Cfg, dremlib::mechanical::FilterConstants<double, Max
             std::vector<double> v;
             for (int i = 0; i < f.size(); ++i) v.push_back(f[i]);
             return show_numbers(v.data(), v.size());
+          },
+          ""};
+}
+
+// An array of numbers, shown as "[a, b]".
+template <class Cfg>
+KeyIo<Cfg> numbers(Field<Cfg, std::vector<double>> field) {
+  return {[field](ConfigReader& r, const std::string& key, Cfg& c) {
+            if (const auto v = r.find<std::vector<double>>(key)) field(c) = *v;
+          },
+          [field](const Cfg& c) {
+            Cfg copy = c;
+            const std::vector<double>& v = field(copy);
+            return show_numbers(v.data(), v.size());
+          },
+          ""};
+}
+
+// A seed: an integer >= 0 ("must be >= 0" otherwise).
+template <class Cfg>
+KeyIo<Cfg> seed(Field<Cfg, std::uint64_t> field) {
+  return {[field](ConfigReader& r, const std::string& key, Cfg& c) {
+            const auto v = r.get<std::int64_t>(key, static_cast<std::int64_t>(field(c)));
+            if (v < 0) r.fail(key, "must be >= 0");
+            field(c) = static_cast<std::uint64_t>(v);
+          },
+          [field](const Cfg& c) {
+            Cfg copy = c;
+            return std::to_string(field(copy));
           },
           ""};
 }
