@@ -119,8 +119,7 @@ class FrictionEstimator {
   /// multiple correlation of regressor i with the others (1e6: R_i^2 > 1 - 1e-6).
   static constexpr double max_inflation = 1e6;
 
-  explicit FrictionEstimator(const Config& cfg = Config{}, const Keys& keys = Keys{})
-      : cfg_(cfg), problems_(cfg.validate(keys)) {
+  explicit FrictionEstimator(const Config& cfg = Config{}) : cfg_(cfg), problems_(cfg.validate()) {
     if (!problems_.ok()) return;
     k_ = cfg_.betas.size();
     const Hold th = cfg_.theta_hold;
@@ -262,11 +261,11 @@ class FrictionEstimator {
     s.rho = d.rho;
     s.scaling = d.scaling;
     // prior (j, f, tau_L): f for each viscous coefficient, 0 for f_c.
-    s.theta0.setZero();
-    s.theta0(0) = d.theta0(0);
-    for (int i = 1; i < Q - 1; ++i) s.theta0(i) = d.theta0(1);
-    if constexpr (F != Friction::viscous) s.theta0(Q - 2) = S(0);
-    s.theta0(Q - 1) = d.theta0(2);
+    s.prior.setZero();
+    s.prior(0) = d.prior(0);
+    for (int i = 1; i < Q - 1; ++i) s.prior(i) = d.prior(1);
+    if constexpr (F != Friction::viscous) s.prior(Q - 2) = S(0);
+    s.prior(Q - 1) = d.prior(2);
     return s;
   }
 
@@ -423,16 +422,16 @@ class Estimator {
   template <Friction F>
   using Of = FrictionEstimator<S, MaxBetas, F, Time>;
 
-  explicit Estimator(const Config& cfg = Config{}, const Keys& keys = Keys{}) {
+  explicit Estimator(const Config& cfg = Config{}) {
     switch (cfg.friction) {
       case Friction::coulomb:
-        model_.template emplace<1>(cfg, keys);
+        model_.template emplace<1>(cfg);
         break;
       case Friction::asymmetric:
-        model_.template emplace<2>(cfg, keys);
+        model_.template emplace<2>(cfg);
         break;
       default:  // viscous, or an unknown value that validate() reports
-        model_.template emplace<0>(cfg, keys);
+        model_.template emplace<0>(cfg);
         break;
     }
   }
