@@ -51,6 +51,33 @@ TEST(Hsm150, defaults_end_each_run_within_12_5_percent_in_j_and_7_5_percent_in_f
   EXPECT_LE((hi - lo) / J_cat, 0.24);
 }
 
+// Each run turns one way: with friction = "coulomb", f_c sign(theta') + tau_L is one constant, so
+// f_c and tau_L are flagged as not determined (and said on stderr), f_c stays at its prior 0, and
+// j, f and that constant are the viscous model's (the ridge of the sign column keeps them).
+TEST(Hsm150, coulomb_model_on_one_way_runs_flags_f_c_and_tau_L_and_keeps_j_and_f) {
+  DREM_REQUIRE_REAL_DATA(dir);
+  for (const char* run : runs) {
+    SCOPED_TRACE(run);
+    const std::string in = (dir / "hsm150" / (std::string(run) + ".csv")).string();
+    const auto r = run_drem({"estimate", "mechanical", "--input", in, "--set",
+                             "columns.torque=torque_meas", "--set", "friction=\"coulomb\""});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.err.find("the data do not determine f_c, tau_L: the axis moved one way only"),
+              std::string::npos)
+        << r.err;
+    const auto c = dremtest::parse_csv_text(r.out);
+    const auto v =
+        estimate({"estimate", "mechanical", "--input", in, "--set", "columns.torque=torque_meas"});
+    EXPECT_NEAR(c["j"].back(), v["j"].back(), 1e-9 * v["j"].back());
+    EXPECT_NEAR(c["f"].back(), v["f"].back(), 1e-9 * v["f"].back());
+    EXPECT_NEAR(c["tau_L"].back(), v["tau_L"].back(), 1e-9 * std::abs(v["tau_L"].back()));
+    EXPECT_EQ(c["f_c"].back(), 0.0);
+    EXPECT_EQ(c["f_c_identified"].back(), 0.0);
+    EXPECT_EQ(c["tau_L_identified"].back(), 0.0);
+    EXPECT_EQ(c["j_identified"].back(), 1.0);
+  }
+}
+
 // The quantised encoder is what the default betas are for: the PMSM stage 2's 50, 75, 100 end
 // idf_neg_0.04_1 with j 27.8 % low (measured), outside the 15 % the defaults meet.
 TEST(Hsm150, faster_filters_lose_j_to_the_encoder_quantisation) {

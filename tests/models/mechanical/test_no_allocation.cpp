@@ -1,6 +1,7 @@
 // The mechanical model allocates nothing after construction: operator new is counted over
 // updates that include a rejected sample, the start of the estimator and reset(), for the
-// defaults and the paper's settings, float and double.
+// defaults and the paper's settings, float and double, and for each friction model (the motion
+// reverses, so the direction's changes are in the count).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -31,6 +32,18 @@ TEST(MechanicalNoAllocation, updates_allocate_nothing) {
   mechanical_updates_do_not_allocate(dremlib::mechanical::Config<double>{});
   mechanical_updates_do_not_allocate(dremlib::mechanical::Config<float>{});
   mechanical_updates_do_not_allocate(dremlib::mechanical::Config<double>::paper());
+}
+
+TEST(MechanicalNoAllocation, friction_models_allocate_nothing) {
+  for (auto f :
+       {dremlib::mechanical::Friction::coulomb, dremlib::mechanical::Friction::asymmetric}) {
+    dremlib::mechanical::Config<double> d;
+    d.friction = f;
+    mechanical_updates_do_not_allocate(d);
+    dremlib::mechanical::Config<float> s;
+    s.friction = f;
+    mechanical_updates_do_not_allocate(s);
+  }
 }
 
 }  // namespace

@@ -99,6 +99,12 @@ struct Estimate {
 /// Whether the data determine each parameter, in the model's order (first parameter_count()).
 using Identified = std::array<bool, 5>;
 
+/// Rows of the friction models' ridge (see FrictionEstimator::form_rows): one per coefficient
+/// whose regressor vanishes when the axis moves one way only.
+constexpr int ridge_rows(Friction f) {
+  return f == Friction::viscous ? 0 : f == Friction::coulomb ? 1 : 3;
+}
+
 /// The estimator of one friction model.
 template <Real S, int MaxBetas, Friction F, Real Time = double>
 class FrictionEstimator {
@@ -109,7 +115,7 @@ class FrictionEstimator {
   static constexpr int channels = F == Friction::viscous ? 3 : F == Friction::coulomb ? 4 : 5;
   using Config = mechanical::Config<S, MaxBetas>;
   /// Extension, mixing and the finite-time estimator of the Q unknowns, one row per beta.
-  using Stage = DremStage<S, MaxBetas, Q>;
+  using Stage = DremStage<S, MaxBetas + ridge_rows(F), Q>;
   using Rows = typename Stage::Rows;
   using Column = typename Stage::Column;
   using Theta = typename Stage::Theta;
@@ -134,8 +140,8 @@ class FrictionEstimator {
     S fastest = cfg_.betas[0];
     for (int b = 1; b < k_; ++b) fastest = std::max(fastest, cfg_.betas[b]);
     direction_ = Direction<S, Time>(cfg_.direction_hysteresis, Time(S(1) / fastest));
-    phi_.setZero(k_, Q);
-    psi_.setZero(k_);
+    phi_.setZero(k_ + ridge_rows(F), Q);
+    psi_.setZero(k_ + ridge_rows(F));
     reset();
   }
 
@@ -145,6 +151,7 @@ class FrictionEstimator {
     deferred_ = false;
     origin_ = Time(0);
     guard_until_ = -std::numeric_limits<Time>::infinity();
+    first_direction_ = 0;
     seen_pos_ = seen_neg_ = false;
     clock_.reset();
     est_ = Estimate{};
@@ -295,21 +302,27 @@ class FrictionEstimator {
     const int before = direction_.direction();
     const auto change = direction_.next(s.t, d);
     const int now = direction_.direction();
+    if (first_direction_ == 0) first_direction_ = now;
     typename Chain::Signal v;
     v(0) = d;
     v(1) = S(1);
     v(2) = s.torque;
-    v(sign_ch) = S(before);  // held over the step; the change is added below at its instant
+    // sign(theta') - sigma_0, sigma_0 the first direction: held over the step; a change is added
+    // below at its instant (the first move from rest changes nothing).
+    v(sign_ch) = before == 0 ? S(0) : S(before - first_direction_);
     S dpos = S(0);
     if constexpr (F == Friction::asymmetric) {
-      dpos = now > 0 ? d : S(0);
+      // By the detected direction; before the first move is detected, by the step's own sign.
+      dpos = (now > 0 || (now == 0 && d > S(0))) ? d : S(0);
       v(pos_ch) = dpos;
     }
     for (int b = 0; b < k_; ++b) chain_[b].step(v, h);
     if (change.changed) {
       const S tau = S(std::max(Time(0), s.t - change.at));
-      for (int b = 0; b < k_; ++b) chain_[b].add_step(sign_ch, S(now - before), tau);
-      if (before != 0) ++est_.reversals;
+      if (before != 0) {
+        for (int b = 0; b < k_; ++b) chain_[b].add_step(sign_ch, S(now - before), tau);
+        ++est_.reversals;
+      }
       guard_until_ = std::max(guard_until_, s.t + guard_time_);
     }
     if (direction_.standing(s.t)) guard_until_ = std::max(guard_until_, s.t + guard_time_);
@@ -363,6 +376,37 @@ class FrictionEstimator {
       phi_(b, Q - 1) = mu * ch.state(2, 1);  // 1/(p+beta)^2 [1]
       psi_(b) = mu * ch.state(2, 2);         // 1/(p+beta)^2 [T]
     }
+    if constexpr (F != Friction::viscous) ridge();
+  }
+
+  // The friction models' regressors of f_c (and of f_pos, f_neg) are exactly zero while the axis
+  // has moved one way only: sign(theta') - sigma_0 is 0, and so is the motion of the other
+  // direction. A zero column makes M singular and Delta zero, which would stop every unknown. So
+  // each such coefficient gets a ridge row, eps (that coefficient - its prior) = 0, with eps 1e-6
+  // of the largest entry of a column of the same unit (1/(p+beta)^2[1] for f_c, p/(p+beta)^2
+  // [theta] for f_pos, f_neg): while its regressor is zero the coefficient stays at its prior and
+  // M is block diagonal, so the others are estimated as by the viscous model; once the data carry
+  // it, the ridge biases it by about 1e-12 relative.
+  void ridge() {
+    S one = S(0), speed = S(0);
+    for (int b = 0; b < k_; ++b) {
+      one = std::max(one, std::abs(phi_(b, Q - 1)));
+      speed = std::max(speed, std::abs(phi_(b, 1)) + std::abs(phi_(b, Q - 3)));
+    }
+    const S eps = S(1e-6);
+    const auto& prior = cfg_.drem.prior;
+    int r = k_;
+    phi_.row(r).setZero();
+    phi_(r, Q - 2) = eps * one;
+    psi_(r) = S(0);  // f_c's prior is 0
+    if constexpr (F == Friction::asymmetric) {
+      for (int c = 1; c <= 2; ++c) {
+        ++r;
+        phi_.row(r).setZero();
+        phi_(r, c) = eps * speed;
+        psi_(r) = eps * speed * prior(1);
+      }
+    }
   }
 
   void publish_theta(const Theta& th) {
@@ -374,8 +418,13 @@ class FrictionEstimator {
     } else {
       est_.f = est_.f_pos = est_.f_neg = th(1);
     }
-    if constexpr (F != Friction::viscous) est_.f_c = th(Q - 2);
-    est_.tau_L = th(Q - 1);
+    // The constant column carries tau_L + f_c sigma_0 (sign(theta') - sigma_0 in f_c's column).
+    if constexpr (F != Friction::viscous) {
+      est_.f_c = th(Q - 2);
+      est_.tau_L = th(Q - 1) - th(Q - 2) * S(first_direction_);
+    } else {
+      est_.tau_L = th(Q - 1);
+    }
   }
 
   void publish(Time t, SampleStatus status) {
@@ -410,6 +459,7 @@ class FrictionEstimator {
   bool started_ = false;
   bool deferred_ = false;
   bool seen_pos_ = false, seen_neg_ = false;
+  int first_direction_ = 0;  // sigma_0: the direction of the first move (0 before it)
 };
 
 /// The estimator of the friction model that Config::friction names.
