@@ -57,6 +57,14 @@
 #include <Eigen/Cholesky>
 
 #include "drem/common.hpp"
+
+// One call per sample: everything it calls inlined into it (the friction models made it large
+// enough that GCC outlines the stage's products otherwise).
+#if defined(__GNUC__) && !defined(__clang__)
+#define DREM_HOT [[gnu::flatten]]
+#else
+#define DREM_HOT
+#endif
 #include "drem/estimator/drem_stage.hpp"
 #include "drem/models/mechanical/config.hpp"
 #include "drem/models/mechanical/direction.hpp"
@@ -175,7 +183,7 @@ class FrictionEstimator {
 
   /// The same with the step h of this sample already taken out of the stamps by a StepClock on
   /// the same time stamps (the PMSM model's, so that it is computed once); h <= 0: computed here.
-  const Estimate& update(const Sample& s, S h_given) {
+  DREM_HOT const Estimate& update(const Sample& s, S h_given) {
     if (!problems_.ok()) {
       est_.status = SampleStatus::invalid_config;
       return est_;
@@ -192,8 +200,13 @@ class FrictionEstimator {
     const S h = h_given > S(0) ? h_given : clock_.step(t_prev_, s.t);
 
     // The chain is relative to theta_{k-1}: its input goes from 0 to the increment.
-    const S d = cfg_.theta_wrapped ? angle_.next(s.theta) : s.theta - raw_prev_;
-    raw_prev_ = s.theta;
+    S d;
+    if (cfg_.theta_wrapped) {
+      d = angle_.next(s.theta);
+    } else {
+      d = s.theta - raw_prev_;
+      raw_prev_ = s.theta;
+    }
     if constexpr (F == Friction::viscous) {
       const typename Chain::Signal v(d, S(1), s.torque);
       for (int b = 0; b < k_; ++b) chain_[b].step(v, h);
@@ -354,14 +367,18 @@ class FrictionEstimator {
   }
 
   void form_rows(Time t) {
-    const bool on = active(t) && !guarded(t);
-    const S mu = on ? cfg_.drem.mu : S(0);
-    if (active(t) && !on) ++est_.guarded_samples;
-    if (on) {
-      seen_pos_ = seen_pos_ || direction_.direction() > 0;
-      seen_neg_ = seen_neg_ || direction_.direction() < 0;
+    bool on = active(t);
+    if constexpr (F != Friction::viscous) {
+      const bool data = on;
+      on = on && !guarded(t);
+      if (data && !on) ++est_.guarded_samples;
+      if (on) {
+        seen_pos_ = seen_pos_ || direction_.direction() > 0;
+        seen_neg_ = seen_neg_ || direction_.direction() < 0;
+      }
+      est_.guarded = data && !on;
     }
-    est_.guarded = active(t) && !on;
+    const S mu = on ? cfg_.drem.mu : S(0);
     for (int b = 0; b < k_; ++b) {
       const auto& ch = chain_[b];
       phi_(b, 0) = mu * ch.output(2, 2, 0);  // p^2/(p+beta)^2 [theta]
@@ -436,7 +453,7 @@ class FrictionEstimator {
     est_.active = active(t);
     est_.converged = drem_.converged();
     est_.skipped = drem_.skipped();
-    est_.direction = direction_.direction();
+    if constexpr (F != Friction::viscous) est_.direction = direction_.direction();
   }
 
   Config cfg_;
