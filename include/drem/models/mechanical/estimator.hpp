@@ -550,27 +550,25 @@ class Estimator {
   }
 
  private:
-  template <typename Fn>
-  decltype(auto) visit(Fn&& fn) {
-    switch (model_.index()) {
+  // fn applied to the model in use, for a const or a mutable variant.
+  template <typename Variant, typename Fn>
+  static decltype(auto) on_model(Variant& v, Fn&& fn) {
+    switch (v.index()) {
       case 1:
-        return fn(*std::get_if<1>(&model_));
+        return fn(*std::get_if<1>(&v));
       case 2:
-        return fn(*std::get_if<2>(&model_));
+        return fn(*std::get_if<2>(&v));
       default:
-        return fn(*std::get_if<0>(&model_));
+        return fn(*std::get_if<0>(&v));
     }
   }
   template <typename Fn>
+  decltype(auto) visit(Fn&& fn) {
+    return on_model(model_, fn);
+  }
+  template <typename Fn>
   decltype(auto) visit(Fn&& fn) const {
-    switch (model_.index()) {
-      case 1:
-        return fn(*std::get_if<1>(&model_));
-      case 2:
-        return fn(*std::get_if<2>(&model_));
-      default:
-        return fn(*std::get_if<0>(&model_));
-    }
+    return on_model(model_, fn);
   }
 
   std::variant<Of<Friction::viscous>, Of<Friction::coulomb>, Of<Friction::asymmetric>> model_;
