@@ -1,5 +1,5 @@
-"""drem.pmsm: online identification of a surface PMSM ([Pyrkin2023]; docs/references.md):
-R, L, lambda_m, j, f, tau_L.
+"""drem.pmsm: online identification of a PMSM ([Pyrkin2023]; docs/references.md):
+R, L, lambda_m, j, f, tau_L (a salient motor's R, Ld, Lq, lambda_m, j, f, tau_L).
 
 The C++ model ``dremlib::pmsm`` (include/drem/models/pmsm/, docs/pmsm.md), reached as
 ``drem estimate pmsm`` reaches it: the same options, the same output columns, the same numbers.
@@ -13,13 +13,14 @@ The C++ model ``dremlib::pmsm`` (include/drem/models/pmsm/, docs/pmsm.md), reach
 theta is the mechanical angle [rad] (wrapped or not); u is the voltage applied from this sample
 to the next. Options: the CLI's keys (``drem estimate pmsm --help``; the table ``_drem.pmsm.keys``
 the extension exports from the command's library) with the dots made underscores, except
-``pole_pairs`` for ``motor.pole_pairs``: ``preset`` ("default" or "paper"), ``pole_pairs``
+``pole_pairs`` for ``motor.pole_pairs`` and ``salient`` for ``motor.salient``: ``preset`` ("default" or "paper"), ``pole_pairs``
 (required), ``stage1_alphas``, ``stage1_gamma``, ``stage2_betas``, ``stage2_start`` (a number [s]
 or "auto"), ... (the table, with the defaults, ends this docstring). Dotted keys are accepted too
 (``**{"stage1.gamma": 100}``), and ``config=`` takes the CLI's TOML file. Output columns: t, R, L,
 lambda_m, j, f, tau_L, stage1_w, stage2_w, stage1_converged, stage2_converged (bool); with
 ``stage2_friction="coulomb"`` f_c after f (``"asymmetric"``: f_pos, f_neg, f_c in f's place) and
-NAME_identified (bool) for stage 2's parameters at the end (``Estimator.columns``).
+NAME_identified (bool) for stage 2's parameters at the end (``Estimator.columns``). With
+``salient=True``: Ld, Lq in L's place and NAME_identified for every parameter.
 """
 
 from __future__ import annotations

@@ -10,7 +10,8 @@
 //     .reset()
 //   _drem.pmsm.columns   t, R, L, lambda_m, j, f, tau_L, stage1_w, stage2_w, stage1_converged,
 //                        stage2_converged (the viscous stage 2; Estimator.columns: its own, with
-//                        f_c and NAME_identified for stage2.friction coulomb / asymmetric)
+//                        f_c and NAME_identified for stage2.friction coulomb / asymmetric, Ld,
+//                        Lq and every NAME_identified for motor.salient)
 #include <pybind11/stl.h>
 
 #include <string>
@@ -56,7 +57,8 @@ class Stream : public RowStream<Est, &columns::pmsm_row<Est>> {
   }
 
  private:
-  explicit Stream(const Cfg& c) : RowStream(c, columns::pmsm_columns(c.stage2.friction)) {}
+  explicit Stream(const Cfg& c)
+      : RowStream(c, columns::pmsm_columns(c.stage2.friction, c.salient)) {}
 };
 
 }  // namespace

@@ -211,6 +211,9 @@ std::shared_ptr<ComparisonRecord> pmsm_record(
   const auto est_ptr = std::make_unique<dremlib::pmsm::Estimator<double>>(cfg);
   auto& est = *est_ptr;
   if (!est.valid()) throw std::logic_error("pmsm: invalid estimator configuration");
+  if (cfg.salient) {
+    throw ConfigError("motor.salient", "drem compare pmsm compares the surface model only");
+  }
   // The baselines run on the viscous stage 2's regression.
   const auto* viscous = est.stage2().as<dremlib::mechanical::Friction::viscous>();
   if (!viscous) {

@@ -86,6 +86,24 @@ struct DremSettings {
     return p;
   }
 
+  /// The same settings for a regression of Q2 unknowns with the prior `prior2` (a model whose
+  /// richer variant estimates more unknowns from the same keys).
+  template <int Q2>
+  DremSettings<S, Q2> with_prior(const Vector<S, Q2>& prior2) const {
+    DremSettings<S, Q2> s;
+    s.mu = mu;
+    s.start = start;
+    s.settle_time_constants = settle_time_constants;
+    s.extension = extension;
+    s.forgetting = forgetting;
+    s.equilibrated = equilibrated;
+    s.gamma = gamma;
+    s.rho = rho;
+    s.scaling = scaling;
+    s.prior = prior2;
+    return s;
+  }
+
   /// The start time for a bank whose slowest pole is `slowest` [rad/s].
   S start_time(S slowest) const {
     if (start) return *start;

@@ -165,8 +165,8 @@ class FocController {
     double ff_q = 0.0;
     if (cfg_.decoupling) {
       const double w_e = model_.pole_pairs * m.omega;
-      ff_d = -w_e * model_.L * i.q;
-      ff_q = w_e * (model_.L * i.d + model_.lambda_m);
+      ff_d = -w_e * model_.lq() * i.q;
+      ff_q = w_e * (model_.ld() * i.d + model_.lambda_m);
     }
     const PiGains& g = cfg_.current;
     double cand_d = d_integral_ + g.ki * h_ * e_d;

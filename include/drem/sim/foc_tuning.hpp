@@ -29,9 +29,10 @@ struct FocGains {
   PiGains current;
 };
 
-/// Current PI placing the closed current loop at w_c / (s + w_c).
+/// Current PI placing the closed current loop at w_c / (s + w_c) (a salient motor's: about, with
+/// the mean of L_d and L_q).
 inline PiGains current_gains_for_bandwidth(const MotorParams& m, double w_c) {
-  return {m.L * w_c, m.R * w_c};
+  return {m.mean_inductance() * w_c, m.R * w_c};
 }
 
 /// Speed PI with crossover near w_s and its zero at w_s / zero_ratio.

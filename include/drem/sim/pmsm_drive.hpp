@@ -157,7 +157,9 @@ struct DriveTruth {
   double torque = 0.0;  ///< electromagnetic torque at t_k [N m]
   // The motor's parameters (constant here; carried so that a consumer needs nothing else).
   double R = 0.0;
-  double L = 0.0;
+  double L = 0.0;    ///< L, or (L_d + L_q) / 2 of a salient motor
+  double L_d = 0.0;  ///< L of a surface motor
+  double L_q = 0.0;
   double lambda_m = 0.0;
   double j = 0.0;
   double f = 0.0;
@@ -218,7 +220,9 @@ class PmsmDrive {
     tr.tau_L = cfg_.load_torque(tk);
     tr.torque = plant_.electromagnetic_torque(x_);
     tr.R = m.R;
-    tr.L = m.L;
+    tr.L = m.mean_inductance();
+    tr.L_d = m.ld();
+    tr.L_q = m.lq();
     tr.lambda_m = m.lambda_m;
     tr.j = m.j;
     tr.f = m.f;

@@ -1,4 +1,5 @@
-// Surface permanent-magnet synchronous motor (PMSM) in the stationary alpha-beta frame.
+// Permanent-magnet synchronous motor (PMSM) in the stationary alpha-beta frame: a surface motor
+// (one L) as in the paper, or a salient one (L_d != L_q).
 //
 // [Pyrkin2023] (Pyrkin, Vedyakov, Golubev 2023; docs/references.md), eqs. (1) and (2):
 //
@@ -25,6 +26,17 @@
 // The right-hand side is then switched by the direction of slip (derivative(x, in, dxdt, slip)),
 // which the drive keeps and changes where the speed reaches zero or the rotor breaks away
 // (pmsm_drive.hpp).
+//
+// A salient motor (L_d != L_q, MotorParams::salient()) is integrated in the rotor frame
+// (i_d, i_q) = Park(i, n_p theta), w_e = n_p w, and rotated back:
+//
+//     L_d i_d' = -R i_d + w_e L_q i_q + u_d
+//     L_q i_q' = -R i_q - w_e (L_d i_d + lam_m) + u_q
+//     i_alpha' = cos i_d' - sin i_q' - w_e i_beta,  i_beta' = sin i_d' + cos i_q' + w_e i_alpha
+//     torque   = n_p (lam_m i_q + (L_d - L_q) i_d i_q)
+//
+// (the flux lam = R(n_p theta) (L_d i_d + lam_m, L_q i_q)). With L_d = L_q = L it is the surface
+// model; a surface motor takes the alpha-beta path above.
 //
 // Units: theta [rad, MECHANICAL angle, unwrapped], w [rad/s, mechanical], i [A], u [V],
 // tau_L [N m], R [Ohm], L [H], lam_m [Wb], j [kg m^2], f [N m s], f_c, f_s [N m]. The electrical
@@ -56,11 +68,20 @@ struct MotorParams {
   double f = 0.05;              ///< viscous friction coefficient [N m s]
   double f_c = 0.0;             ///< Coulomb friction [N m]
   std::optional<double> f_s{};  ///< static (breakaway) friction [N m], >= f_c; empty: f_c
+  std::optional<double> L_d{};  ///< d-axis inductance [H] of a salient motor; empty: L
+  std::optional<double> L_q{};  ///< q-axis inductance [H]; empty: L
 
   /// The paper's motor (identical to the defaults).
   static MotorParams paper() { return MotorParams{}; }
 
-  /// Torque constant n_p lam_m [N m / A]: torque = n_p lam_m i_q.
+  double ld() const { return L_d.value_or(L); }
+  double lq() const { return L_q.value_or(L); }
+  /// L_d != L_q: the rotor-frame equations (the surface motor's are the paper's).
+  bool salient() const { return ld() != lq(); }
+  /// (L_d + L_q) / 2, L for a surface motor (the controller's current-loop gains use it).
+  double mean_inductance() const { return salient() ? 0.5 * (ld() + lq()) : L; }
+
+  /// Torque constant n_p lam_m [N m / A]: torque = n_p lam_m i_q (+ n_p (L_d - L_q) i_d i_q).
   double torque_constant() const { return pole_pairs * lambda_m; }
 
   /// The static friction f_s, f_c unless given.
@@ -81,6 +102,8 @@ struct MotorParams {
     };
     positive(R, "R");
     positive(L, "L");
+    if (L_d) positive(*L_d, "L_d");
+    if (L_q) positive(*L_q, "L_q");
     positive(lambda_m, "lambda_m");
     positive(j, "j");
     if (!(std::isfinite(f) && f >= 0.0)) {
@@ -147,18 +170,29 @@ class PmsmPlant {
     }
   }
 
-  /// Electromagnetic torque n_p lam_m i^T J C(theta) = n_p i^T J lam [N m].
+  /// Electromagnetic torque n_p i^T J lam [N m]: n_p lam_m i^T J C(theta) for a surface motor,
+  /// n_p (lam_m i_q + (L_d - L_q) i_d i_q) for a salient one.
   double electromagnetic_torque(const State& x) const {
     const double th_e = p_.pole_pairs * x[kTheta];
-    return p_.pole_pairs * p_.lambda_m *
-           (-x[kIAlpha] * std::sin(th_e) + x[kIBeta] * std::cos(th_e));
+    const double c = std::cos(th_e), s = std::sin(th_e);
+    const double i_q = -x[kIAlpha] * s + x[kIBeta] * c;
+    if (!p_.salient()) return p_.pole_pairs * p_.lambda_m * i_q;
+    const double i_d = x[kIAlpha] * c + x[kIBeta] * s;
+    return p_.pole_pairs * (p_.lambda_m * i_q + (p_.ld() - p_.lq()) * i_d * i_q);
   }
 
-  /// Stator flux linkage lam = L i + lam_m C(theta) [Wb].
+  /// Stator flux linkage lam = R(n_p theta) (L_d i_d + lam_m, L_q i_q) [Wb] (L i + lam_m C(theta)
+  /// for a surface motor).
   std::array<double, 2> flux(const State& x) const {
     const double th_e = p_.pole_pairs * x[kTheta];
-    return {p_.L * x[kIAlpha] + p_.lambda_m * std::cos(th_e),
-            p_.L * x[kIBeta] + p_.lambda_m * std::sin(th_e)};
+    const double c = std::cos(th_e), s = std::sin(th_e);
+    if (!p_.salient()) {
+      return {p_.L * x[kIAlpha] + p_.lambda_m * c, p_.L * x[kIBeta] + p_.lambda_m * s};
+    }
+    const double i_d = x[kIAlpha] * c + x[kIBeta] * s;
+    const double i_q = -x[kIAlpha] * s + x[kIBeta] * c;
+    const double l_d = p_.ld() * i_d + p_.lambda_m, l_q = p_.lq() * i_q;
+    return {c * l_d - s * l_q, s * l_d + c * l_q};
   }
 
   static State to_state(const PmsmState& s) { return {s.theta, s.omega, s.i_alpha, s.i_beta}; }
@@ -179,13 +213,26 @@ class PmsmPlant {
     const double jc_a = -s;
     const double jc_b = c;
     const double np_lm = p_.pole_pairs * p_.lambda_m;
-    const double torque = np_lm * (ia * jc_a + ib * jc_b);  // n_p lam_m i^T J C
+    double torque = np_lm * (ia * jc_a + ib * jc_b);  // n_p lam_m i^T J C
     // Without Coulomb friction the term is +0, and x - (+0) is x bit for bit.
     const double coulomb = p_.f_c > 0.0 && direction != 0 ? direction * p_.f_c : 0.0;
     dxdt[kTheta] = w;
+    if (!p_.salient()) {
+      dxdt[kIAlpha] = (-p_.R * ia - np_lm * w * jc_a + in.u_alpha) / p_.L;
+      dxdt[kIBeta] = (-p_.R * ib - np_lm * w * jc_b + in.u_beta) / p_.L;
+    } else {
+      // The rotor frame (file comment).
+      const double w_e = p_.pole_pairs * w;
+      const double l_d = p_.ld(), l_q = p_.lq();
+      const double i_d = c * ia + s * ib, i_q = -s * ia + c * ib;
+      const double u_d = c * in.u_alpha + s * in.u_beta, u_q = -s * in.u_alpha + c * in.u_beta;
+      const double di_d = (-p_.R * i_d + w_e * l_q * i_q + u_d) / l_d;
+      const double di_q = (-p_.R * i_q - w_e * (l_d * i_d + p_.lambda_m) + u_q) / l_q;
+      dxdt[kIAlpha] = c * di_d - s * di_q - w_e * ib;
+      dxdt[kIBeta] = s * di_d + c * di_q + w_e * ia;
+      torque += p_.pole_pairs * (l_d - l_q) * i_d * i_q;
+    }
     dxdt[kOmega] = (-p_.f * w + torque - coulomb - in.tau_L) / p_.j;
-    dxdt[kIAlpha] = (-p_.R * ia - np_lm * w * jc_a + in.u_alpha) / p_.L;
-    dxdt[kIBeta] = (-p_.R * ib - np_lm * w * jc_b + in.u_beta) / p_.L;
   }
 
   MotorParams p_;

@@ -29,19 +29,32 @@ inline std::vector<std::string> stage2_parameters(dremlib::mechanical::Friction 
   }
 }
 
+/// Stage 1's parameters: R, L, lambda_m; a salient motor's R, L_d, L_q, lambda_m
+/// (written Ld, Lq).
+inline std::vector<std::string> stage1_parameters(bool salient) {
+  if (salient) return {"R", "Ld", "Lq", "lambda_m"};
+  return {"R", "L", "lambda_m"};
+}
+
 /// The pmsm columns for stage 2's friction model: R, L, lambda_m, j, f, tau_L, stage1_w, stage2_w,
 /// stage1_converged, stage2_converged for the viscous model (the default); with
 /// Coulomb friction f_c after f (f_pos, f_neg in f's place for the asymmetric model), and
-/// NAME_identified for stage 2's parameters at the end (docs/outputs.md).
-inline std::vector<std::string> pmsm_columns(dremlib::mechanical::Friction f) {
-  std::vector<std::string> c = {"R", "L", "lambda_m"};
+/// NAME_identified for stage 2's parameters at the end (docs/outputs.md). A salient motor has
+/// Ld, Lq in L's place and NAME_identified for every parameter, both stages'.
+inline std::vector<std::string> pmsm_columns(dremlib::mechanical::Friction f,
+                                             bool salient = false) {
+  std::vector<std::string> c = stage1_parameters(salient);
+  const std::size_t first = c.size();
   const auto p = stage2_parameters(f);
   c.insert(c.end(), p.begin(), p.end());
+  const std::size_t parameters = c.size();
   for (const char* d : {"stage1_w", "stage2_w", "stage1_converged", "stage2_converged"}) {
     c.emplace_back(d);
   }
-  if (f != dremlib::mechanical::Friction::viscous) {
-    for (const auto& n : p) c.push_back(n + "_identified");
+  if (salient) {
+    for (std::size_t i = 0; i < parameters; ++i) c.push_back(c[i] + "_identified");
+  } else if (f != dremlib::mechanical::Friction::viscous) {
+    for (std::size_t i = first; i < parameters; ++i) c.push_back(c[i] + "_identified");
   }
   return c;
 }
@@ -78,6 +91,22 @@ std::string not_determined(const std::vector<std::string>& names,
          " (columns NAME_identified; docs/mechanical.md)";
 }
 
+/// The warning for a salient motor's stage-1 parameters that the record did not determine (empty
+/// when all are; id: pmsm::Estimator::stage1_identified()).
+inline std::string stage1_not_determined(const std::array<bool, 4>& id) {
+  const auto names = stage1_parameters(true);
+  std::string missing;
+  for (std::size_t p = 0; p < names.size(); ++p) {
+    if (!id[p]) missing += (missing.empty() ? "" : ", ") + names[p];
+  }
+  if (missing.empty()) return {};
+  return "the data do not determine " + missing +
+         (id[1] ? std::string(": their regressors are collinear")
+                : std::string(": i_d never varied (Ld is seen only as Ld i_d + lambda_m, or not at "
+                              "all while i_d = 0; Ld is then reported equal to Lq)")) +
+         " (columns NAME_identified; docs/pmsm.md)";
+}
+
 /// Whether a pmsm or mechanical column is a flag (written as 1.0 or 0.0).
 inline bool is_flag(const std::string& name) {
   return name == "converged" || name.ends_with("_converged") || name.ends_with("_identified");
@@ -101,29 +130,47 @@ std::size_t parameters_row(const Estimate& e, dremlib::mechanical::Friction f,
   return i;
 }
 
-/// Writes the NAME_identified flags of a dremlib::mechanical::Estimator from out[i] on (none for
-/// the viscous model).
-template <typename Mechanical>
-void identified_row(const Mechanical& m, std::span<double> out, std::size_t i) {
-  if (m.friction() == dremlib::mechanical::Friction::viscous) return;
-  const auto id = m.identified();
-  for (int p = 0; p < m.parameters(); ++p) out[i++] = id[std::size_t(p)] ? 1.0 : 0.0;
+/// Writes stage1_parameters(salient) of a pmsm estimate from out[i] on; returns the index after.
+template <typename Estimate>
+std::size_t stage1_row(const Estimate& e, bool salient, std::span<double> out, std::size_t i) {
+  out[i++] = e.R;
+  if (salient) {
+    out[i++] = e.L_d;
+    out[i++] = e.L_q;
+  } else {
+    out[i++] = e.L;
+  }
+  out[i++] = e.lambda_m;
+  return i;
 }
 
-/// Fills the pmsm_columns(est.stage2().friction()) of the newest estimate.
+/// Writes the NAME_identified flags of a dremlib::mechanical::Estimator from out[i] on (none for
+/// the viscous model unless `always`); returns the index after them.
+template <typename Mechanical>
+std::size_t identified_row(const Mechanical& m, std::span<double> out, std::size_t i,
+                           bool always = false) {
+  if (!always && m.friction() == dremlib::mechanical::Friction::viscous) return i;
+  const auto id = m.identified();
+  for (int p = 0; p < m.parameters(); ++p) out[i++] = id[std::size_t(p)] ? 1.0 : 0.0;
+  return i;
+}
+
+/// Fills the pmsm_columns(est.stage2().friction(), est.salient()) of the newest estimate.
 template <typename Est>
 void pmsm_row(const Est& est, std::span<double> out) {
   const auto& e = est.estimate();
-  std::size_t i = 0;
-  out[i++] = e.R;
-  out[i++] = e.L;
-  out[i++] = e.lambda_m;
+  const bool salient = est.salient();
+  std::size_t i = stage1_row(e, salient, out, 0);
   i = parameters_row(e, est.stage2().friction(), out, i);
   out[i++] = e.stage1.w;
   out[i++] = e.stage2.w;
   out[i++] = e.stage1.converged ? 1.0 : 0.0;
   out[i++] = e.stage2.converged ? 1.0 : 0.0;
-  identified_row(est.stage2(), out, i);
+  if (salient) {
+    const auto id1 = est.stage1_identified();
+    for (std::size_t p = 0; p < 4; ++p) out[i++] = id1[p] ? 1.0 : 0.0;
+  }
+  identified_row(est.stage2(), out, i, salient);
 }
 
 /// Fills the mechanical_columns(est.friction()) of the newest estimate of a

@@ -1,8 +1,9 @@
-// Model `pmsm`: online identification of a surface PMSM ([Pyrkin2023], docs/pmsm.md):
-//   drem estimate pmsm --input log.csv --set motor.pole_pairs=4
+// Model `pmsm`: online identification of a PMSM ([Pyrkin2023], docs/pmsm.md):
+//   drem estimate pmsm --input log.csv --set motor.pole_pairs=4 [--set motor.salient=true]
 // Input columns t, theta (mechanical angle [rad], wrapped or not), i_alpha, i_beta [A], u_alpha,
 // u_beta [V] (the voltage applied from this row's t to the next); output columns t, R, L,
-// lambda_m, j, f, tau_L, stage1_w, stage2_w, stage1_converged, stage2_converged (1 or 0).
+// lambda_m, j, f, tau_L, stage1_w, stage2_w, stage1_converged, stage2_converged (1 or 0); a
+// salient motor's Ld, Lq in L's place and NAME_identified for every parameter (columns.hpp).
 // The keys are the table of pmsm.hpp, defined here; the library's dremlib::pmsm::Estimator does
 // the work.
 #include <memory>
@@ -31,6 +32,10 @@ std::vector<Key<Cfg>> rows() {
        "", "", io::read_by_model<Cfg>("\"default\"")},
       {"motor.pole_pairs", "integer", "number of pole pairs n_p (required)", "pole_pairs",
        "pole_pairs", io::read_by_model<Cfg>("")},
+      {"motor.salient", "boolean",
+       "a salient motor (L_d != L_q): stage 1 estimates R, Ld, Lq, lambda_m, and stage 2's "
+       "torque has the reluctance term",
+       "", "salient", io::value<Cfg, bool>([](Cfg& c) -> bool& { return c.salient; })},
       {"stage1.alphas", "array of numbers", "filter constants alpha [rad/s], >= 2", "stage1.alphas",
        "", io::constants<Cfg, 4>([](Cfg & c) -> auto& { return c.stage1.alphas; })},
       {"stage1.post_filter", "number", "rate a of the post-filter a/(p+a) [rad/s]; 0: none",
@@ -97,7 +102,7 @@ namespace {
 class Pmsm final : public Model {
  public:
   explicit Pmsm(const dremlib::pmsm::Config<double>& cfg)
-      : est_(cfg), columns_(columns::pmsm_columns(cfg.stage2.friction)) {}
+      : est_(cfg), columns_(columns::pmsm_columns(cfg.stage2.friction, cfg.salient)) {}
 
   std::vector<std::string> inputs() const override {
     return {"theta", "i_alpha", "i_beta", "u_alpha", "u_beta"};
@@ -112,12 +117,17 @@ class Pmsm final : public Model {
   }
 
   std::vector<std::string> finish() const override {
+    std::vector<std::string> out;
+    if (est_.salient()) {
+      std::string w = columns::stage1_not_determined(est_.stage1_identified());
+      if (!w.empty()) out.push_back("stage 1: " + w);
+    }
     const auto& m = est_.stage2();
-    if (m.friction() == dremlib::mechanical::Friction::viscous) return {};
+    if (m.friction() == dremlib::mechanical::Friction::viscous) return out;
     std::string w = columns::not_determined(columns::stage2_parameters(m.friction()),
                                             m.identified(), m.estimate());
-    if (w.empty()) return {};
-    return {"stage 2: " + w};
+    if (!w.empty()) out.push_back("stage 2: " + w);
+    return out;
   }
 
  private:
@@ -134,7 +144,9 @@ std::unique_ptr<Model> make_pmsm(ConfigReader& config) {
 const ModelAdapter& pmsm_model() {
   static const ModelAdapter adapter{
       .name = "pmsm",
-      .summary = "surface PMSM: R, L, lambda_m, then j, f, tau_L from currents, voltages, angle",
+      .summary =
+          "PMSM: R, L (salient: Ld, Lq), lambda_m, then j, f, tau_L from currents, "
+          "voltages, angle",
       .keys = pmsm_keys::keys(),
       .make = make_pmsm,
   };

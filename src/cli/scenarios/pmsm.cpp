@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -48,6 +49,24 @@ Key<PmsmRun> number(std::string key, std::string help, double& (*field)(PmsmRun&
   return {std::move(key), "number", std::move(help), "", "", key_io::value<PmsmRun, double>(field)};
 }
 
+// An inductance of the motor that defaults to motor.L.
+Key<PmsmRun> inductance(std::string key, std::string help,
+                        std::optional<double> dremlib::sim::MotorParams::*field) {
+  return {std::move(key),
+          "number",
+          std::move(help),
+          "",
+          "",
+          {[field](ConfigReader& r, const std::string& k, PmsmRun& run) {
+             if (const auto v = r.find<double>(k)) run.drive.motor.*field = *v;
+           },
+           [field](const PmsmRun& run) {
+             const auto& v = run.drive.motor.*field;
+             return v ? key_io::show_number(*v) : std::string("motor.L");
+           },
+           ""}};
+}
+
 // The scenario's own keys, one table (key_table.hpp): the defaults are PmsmRun{}'s.
 const KeyTable<PmsmRun>& run_table() {
   namespace io = key_io;
@@ -63,6 +82,9 @@ const KeyTable<PmsmRun>& run_table() {
                  [](R& r) -> double& { return r.drive.motor.R; }),
           number("motor.L", "stator inductance [H]",
                  [](R& r) -> double& { return r.drive.motor.L; }),
+          inductance("motor.Ld", "d-axis inductance [H] (a salient motor: Ld != Lq)",
+                     &dremlib::sim::MotorParams::L_d),
+          inductance("motor.Lq", "q-axis inductance [H]", &dremlib::sim::MotorParams::L_q),
           number("motor.lambda_m", "magnet flux linkage [Wb]",
                  [](R& r) -> double& { return r.drive.motor.lambda_m; }),
           {"motor.pole_pairs", "integer", "pole pairs", "", "",
@@ -134,8 +156,8 @@ const std::vector<ConfigKey>& scenario_keys() {
 }
 
 // The estimated parameters: stage 1's, then stage 2's friction model's (columns.hpp).
-std::vector<std::string> parameter_names(dremlib::mechanical::Friction friction) {
-  std::vector<std::string> n = {"R", "L", "lambda_m"};
+std::vector<std::string> parameter_names(dremlib::mechanical::Friction friction, bool salient) {
+  std::vector<std::string> n = columns::stage1_parameters(salient);
   for (auto& p : columns::stage2_parameters(friction)) n.push_back(std::move(p));
   return n;
 }
@@ -149,7 +171,8 @@ class PmsmScenario final : public Simulation {
         duration_(duration),
         every_(every),
         load_(load),
-        names_(parameter_names(est.stage2.friction)) {}
+        names_(parameter_names(est.stage2.friction, est.salient)),
+        first2_(est.salient ? 4 : 3) {}
 
   std::vector<std::string> columns() const override {
     std::vector<std::string> c = {"omega", "omega_ref"};
@@ -185,7 +208,9 @@ class PmsmScenario final : public Simulation {
     paper.panels.push_back(
         {.ylabel = "|eta1_hat - eta1|",
          .log_y = true,
-         .series = {{.column = "eta1_error", .label = "(R, L, lambda_m)", .style = "error"}}});
+         .series = {{.column = "eta1_error",
+                     .label = est_.salient ? "(R, Ld, Lq, lambda_m)" : "(R, L, lambda_m)",
+                     .style = "error"}}});
     paper.panels.push_back(
         {.ylabel = "|eta2_hat - eta2|",
          .log_y = true,
@@ -200,7 +225,7 @@ class PmsmScenario final : public Simulation {
                .style = "error",
                .minus = n + "_true",
                .relative = !(n == "f_c" && drive_.motor.f_c == 0)};
-      (i < 3 ? p1 : p2).series.push_back(s);
+      (i < first2_ ? p1 : p2).series.push_back(s);
     }
     rel.panels = {p1, p2};
     return {paper, rel};
@@ -222,9 +247,16 @@ class PmsmScenario final : public Simulation {
     struct {
       double j, f, f_pos, f_neg, f_c, tau_L;
     } stage2{m.j, m.f, m.f, m.f, m.f_c, 0.0};
-    truth[0] = m.R;
-    truth[1] = m.L;
-    truth[2] = m.lambda_m;
+    const bool salient = est_.salient;
+    std::size_t t1 = 0;
+    truth[t1++] = m.R;
+    if (salient) {
+      truth[t1++] = m.ld();
+      truth[t1++] = m.lq();
+    } else {
+      truth[t1++] = m.L;
+    }
+    truth[t1++] = m.lambda_m;
     long k = 0;
     const long n = std::lround(duration_ * drive_.control_rate);
     while (k <= n) {
@@ -232,11 +264,9 @@ class PmsmScenario final : public Simulation {
       const auto& e = est.update({s.t, s.theta, s.i_alpha, s.i_beta, s.u_alpha, s.u_beta});
       if (k % every_ == 0 || k == n) {
         stage2.tau_L = s.truth.tau_L;
-        columns::parameters_row(stage2, friction, truth, 3);
-        value[0] = e.R;
-        value[1] = e.L;
-        value[2] = e.lambda_m;
-        columns::parameters_row(e, friction, value, 3);
+        columns::parameters_row(stage2, friction, truth, t1);
+        const std::size_t v = columns::stage1_row(e, salient, value, 0);
+        columns::parameters_row(e, friction, value, v);
         std::size_t c = 0;
         row[c++] = s.truth.omega;
         row[c++] = s.control.omega_ref;
@@ -246,8 +276,9 @@ class PmsmScenario final : public Simulation {
         }
         // The paper's norms; for stage 2 against the load once applied (constant, as estimated).
         const double e2[3] = {e.j - m.j, e.f - m.f, e.tau_L - load_};
-        row[c++] = std::sqrt((e.R - m.R) * (e.R - m.R) + (e.L - m.L) * (e.L - m.L) +
-                             (e.lambda_m - m.lambda_m) * (e.lambda_m - m.lambda_m));
+        double e1 = 0;  // the norm of stage 1's error
+        for (std::size_t i = 0; i < t1; ++i) e1 += (value[i] - truth[i]) * (value[i] - truth[i]);
+        row[c++] = std::sqrt(e1);
         row[c++] = std::sqrt(e2[0] * e2[0] + e2[1] * e2[1] + e2[2] * e2[2]);
         row[c++] = e.stage1.w;
         row[c++] = e.stage2.w;
@@ -266,6 +297,7 @@ class PmsmScenario final : public Simulation {
   long every_;
   double load_;
   std::vector<std::string> names_;
+  std::size_t first2_;  // the first of stage 2's parameters in names_
 };
 
 std::unique_ptr<Simulation> make_pmsm_scenario(ConfigReader& r) {

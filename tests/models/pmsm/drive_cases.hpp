@@ -64,10 +64,11 @@ inline const Run& paper_run(bool noise, double rate = 100e3) {
 struct MotorCase {
   const char* name;
   dremlib::sim::MotorParams motor;
-  double speed;      ///< mean speed reference [rad/s] (0.7 w0 +- 0.3 w0 at 2 Hz)
-  double injection;  ///< i_d* amplitude [A]
-  double omega_inj;  ///< i_d* angular frequency [rad/s]
-  double load;       ///< load torque from 0.05 s [N m]
+  double speed;           ///< mean speed reference [rad/s] (0.7 w0 +- 0.3 w0 at speed_hz)
+  double injection;       ///< i_d* amplitude [A]
+  double omega_inj;       ///< i_d* angular frequency [rad/s]
+  double load;            ///< load torque from 0.05 s [N m]
+  double speed_hz = 2.0;  ///< frequency of the speed reference's variation [Hz]
 };
 
 /// The motors of the tests and docs: the second motor of the simulator tests, and the two ends of
@@ -84,7 +85,7 @@ inline std::vector<MotorCase> other_motors() {
 }
 
 /// FOC tuned for the motor at the control rate (foc_tuning.hpp), speed reference
-/// w0 min(1, t / 0.05) (0.7 + 0.3 sin(2 pi 2 t)), i_d* = a sin(w_inj t), load from 0.05 s.
+/// w0 min(1, t / 0.05) (0.7 + 0.3 sin(2 pi f_w t)), i_d* = a sin(w_inj t), load from 0.05 s.
 inline dremlib::sim::DriveConfig motor_drive(const MotorCase& c, double rate) {
   dremlib::sim::DriveConfig d;
   d.motor = c.motor;
@@ -92,9 +93,9 @@ inline dremlib::sim::DriveConfig motor_drive(const MotorCase& c, double rate) {
   const auto g = dremlib::sim::gains_for_control_rate(c.motor, rate);
   d.foc.speed = g.speed;
   d.foc.current = g.current;
-  const double w0 = c.speed, a = c.injection, wi = c.omega_inj, load = c.load;
-  d.foc.speed_reference = [w0](double t) {
-    return w0 * std::min(1.0, t / 0.05) * (0.7 + 0.3 * std::sin(2.0 * std::numbers::pi * 2.0 * t));
+  const double w0 = c.speed, a = c.injection, wi = c.omega_inj, load = c.load, fw = c.speed_hz;
+  d.foc.speed_reference = [w0, fw](double t) {
+    return w0 * std::min(1.0, t / 0.05) * (0.7 + 0.3 * std::sin(2.0 * std::numbers::pi * fw * t));
   };
   d.foc.d_current_reference = [a, wi](double t) { return a * std::sin(wi * t); };
   d.load_torque = [load](double t) { return t >= 0.05 ? load : 0.0; };

@@ -251,4 +251,79 @@ TEST(PmsmCli, simulate_pmsm_with_coulomb_friction_identifies_f_c) {
   }
 }
 
+// The relative error `drem simulate` reports for a parameter in summary.json.
+double rel_error(const std::string& summary, const std::string& name) {
+  const auto at = summary.find("\"" + name + "\": {");
+  if (at == std::string::npos) return NAN;
+  const auto e = summary.find("\"rel_error\": ", at);
+  return e == std::string::npos ? NAN : std::strtod(summary.c_str() + e + 13, nullptr);
+}
+
+// The salient scenario (scenarios/pmsm-salient.toml: L_q / L_d = 2.3 under load at 20 kHz) with
+// the estimator's defaults: noise-free, and with the paper's noise (uniform +-0.05 A, +-0.1 V)
+// over four seeds, stage 1 within 3 % and stage 2 within 10 %.
+TEST(PmsmCli, simulate_pmsm_salient_identifies_Ld_and_Lq) {
+  // Measured: noise-free the largest error 2.0e-4 (Lq); with the noise Ld 4.5e-3 to 1.0e-2, the
+  // others below 5.1e-3.
+  const std::vector<std::string> names = {"R", "Ld", "Lq", "lambda_m", "j", "f", "tau_L"};
+  for (int seed = 0; seed <= 4; ++seed) {
+    TempDir dir;
+    std::vector<std::string> args = {"simulate", "pmsm-salient", "-o", (dir / "out").string()};
+    if (seed > 0) {
+      for (const std::string& kv : std::vector<std::string>{
+               "noise.current=0.05", "noise.voltage=0.1", "noise.seed=" + std::to_string(seed)}) {
+        args.insert(args.end(), {"--set", kv});
+      }
+    }
+    const auto r = run_drem(args, {.env = {{"DREM_PYTHON", "/nonexistent/python3"}}});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const std::string summary = read_file(dir / "out" / "summary.json");
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      const double bound = seed == 0 ? 1e-3 : i < 4 ? 0.03 : 0.10;
+      EXPECT_LT(rel_error(summary, names[i]), bound) << names[i] << " seed " << seed;
+    }
+  }
+}
+
+// `drem estimate pmsm --set motor.salient=true`: the salient columns, the library's numbers, and
+// on a log whose i_d never varies Ld_identified = 0 with a warning that names Ld.
+TEST(PmsmCli, estimate_salient_writes_Ld_Lq_and_what_the_data_determine) {
+  auto c = pmsm_test::other_motors()[0];
+  c.motor.L_d = 3e-3;
+  c.motor.L_q = 4.5e-3;
+  for (const bool varying : {true, false}) {
+    auto d = pmsm_test::motor_drive(c, 20e3);
+    if (!varying) d.foc.d_current_reference = [](double) { return 0.0; };
+    const pmsm_test::Run run = pmsm_test::record(d, 1.0, c.load);
+    TempDir dir;
+    const std::string log = dir.write("log.csv", motor_log(run));
+    const auto r =
+        run_drem({"estimate", "pmsm", "--input", log, "--set", "motor.pole_pairs=4", "--set",
+                  "motor.salient=true", "--output", (dir / "est.csv").string()});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const std::string out = read_file(dir / "est.csv");
+    EXPECT_EQ(out.substr(0, out.find('\n')),
+              "t,R,Ld,Lq,lambda_m,j,f,tau_L,stage1_w,stage2_w,stage1_converged,stage2_converged,"
+              "R_identified,Ld_identified,Lq_identified,lambda_m_identified,j_identified,"
+              "f_identified,tau_L_identified");
+    const std::vector<double> v = last_row(out);
+    ASSERT_EQ(v.size(), 19u);
+    auto cfg = pmsm_test::defaults<double>(4);
+    cfg.salient = true;
+    dremlib::pmsm::Estimator<double> est(cfg);
+    for (const auto& row : run.rows) est.update(pmsm_test::sample<double>(row));
+    const auto& e = est.estimate();
+    EXPECT_EQ(v[1], e.R);
+    EXPECT_EQ(v[2], e.L_d);
+    EXPECT_EQ(v[3], e.L_q);
+    EXPECT_EQ(v[4], e.lambda_m);
+    EXPECT_EQ(v[7], e.tau_L);
+    EXPECT_EQ(v[13], varying ? 1.0 : 0.0);  // Ld_identified
+    for (int i : {12, 14, 15, 16, 17, 18}) EXPECT_EQ(v[std::size_t(i)], 1.0) << i;
+    EXPECT_LT(std::abs(e.L_q / 4.5e-3 - 1), 0.01);
+    const bool warned = r.err.find("stage 1: the data do not determine Ld") != std::string::npos;
+    EXPECT_EQ(warned, !varying) << r.err;
+  }
+}
+
 }  // namespace

@@ -236,23 +236,13 @@ class FrictionEstimator {
 
   DremSettings<S, Q> stage_settings() const {
     const auto& d = cfg_.drem;
-    DremSettings<S, Q> s;
-    s.mu = d.mu;
-    s.start = d.start;
-    s.settle_time_constants = d.settle_time_constants;
-    s.extension = d.extension;
-    s.forgetting = d.forgetting;
-    s.equilibrated = d.equilibrated;
-    s.gamma = d.gamma;
-    s.rho = d.rho;
-    s.scaling = d.scaling;
     // prior (j, f, tau_L): f for each viscous coefficient, 0 for f_c.
-    s.prior.setZero();
-    s.prior(0) = d.prior(0);
-    for (int i = 1; i < Q - 1; ++i) s.prior(i) = d.prior(1);
-    if constexpr (F != Friction::viscous) s.prior(Q - 2) = S(0);
-    s.prior(Q - 1) = d.prior(2);
-    return s;
+    Theta prior = Theta::Zero();
+    prior(0) = d.prior(0);
+    for (int i = 1; i < Q - 1; ++i) prior(i) = d.prior(1);
+    if constexpr (F != Friction::viscous) prior(Q - 2) = S(0);
+    prior(Q - 1) = d.prior(2);
+    return d.with_prior(prior);
   }
 
   void start(const Sample& s) {

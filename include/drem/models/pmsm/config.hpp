@@ -73,6 +73,9 @@ template <Real S, int MaxAlphas = 4, int MaxBetas = 4>
 struct Config {
   /// n_p, the number of pole pairs: required (0 means not given).
   int pole_pairs = 0;
+  /// A salient motor (L_d != L_q): stage 1 estimates (R, L_d, L_q, lambda_m) and stage 2's torque
+  /// carries the reluctance term (stage1.hpp). The prior stays (R, L, lambda_m), L for both axes.
+  bool salient = false;
   Stage1Config<S, MaxAlphas> stage1;
   /// Stage 2 (j, f, tau_L), [Pyrkin2023] eqs. 12-14: the mechanical model; prior in physical units.
   mechanical::Config<S, MaxBetas> stage2;

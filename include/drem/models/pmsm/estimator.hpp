@@ -1,6 +1,7 @@
-// drem/models/pmsm/estimator.hpp: online identification of a surface PMSM in two DREM stages
-// ([Pyrkin2023]): R, L, lambda_m from currents, voltages and angle (stage 1, stage1.hpp),
-// then j, f, tau_L from the angle and the torque (stage 2, the mechanical model).
+// drem/models/pmsm/estimator.hpp: online identification of a PMSM in two DREM stages
+// ([Pyrkin2023]): R, L, lambda_m from currents, voltages and angle (stage 1, stage1.hpp; a
+// salient motor's R, L_d, L_q, lambda_m with Config::salient), then j, f, tau_L from the angle and
+// the torque (stage 2, the mechanical model).
 //
 //   dremlib::pmsm::Config<double> cfg;   // only cfg.pole_pairs is required
 //   cfg.pole_pairs = 4;
@@ -17,6 +18,10 @@
 // n_p i^T J C(theta) (= T / lambda_m), whose estimates (j, f, tau_L) / lambda_m are multiplied by
 // stage 1's lambda_m-hat; or the paper's T-hat = n_p i^T J lambda-hat with lambda-hat = L-hat i +
 // lambda_m-hat C(theta) (eq. 13). (n_p i^T J lambda = n_p lambda_m i^T J C since i^T J i = 0.)
+// A salient motor's torque is n_p (lambda_m i_q + (L_d - L_q) i_d i_q): per unit flux
+// n_p i_q (1 + (L_d-hat - L_q-hat) / lambda_m-hat i_d), which carries stage 1's estimates, so with
+// the automatic start stage 2 counts its settling time from stage 1's convergence, as with the
+// paper's torque.
 //
 // A sample with a non-finite value or a t not after the previous one is rejected: reported in
 // Estimate::status, counted in Estimate::rejected, the state kept. A step either stage's estimator
@@ -25,8 +30,10 @@
 // estimates nothing and reports SampleStatus::invalid_config (problems() lists what is wrong).
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <limits>
+#include <variant>
 
 #include "drem/common.hpp"
 #include "drem/models/mechanical/estimator.hpp"
@@ -65,7 +72,9 @@ template <Real S, Real Time = double>
 struct Estimate {
   Time t = Time(0);
   S R = S(0);         ///< [Ohm]
-  S L = S(0);         ///< [H]
+  S L = S(0);         ///< [H] (salient: (L_d + L_q) / 2)
+  S L_d = S(0);       ///< [H] (surface: L)
+  S L_q = S(0);       ///< [H] (surface: L)
   S lambda_m = S(0);  ///< [Wb]
   S j = S(0);         ///< [kg m^2]
   S f = S(0);         ///< [N m s] (stage2.friction asymmetric: the mean of f_pos and f_neg)
@@ -85,14 +94,23 @@ class Estimator {
   using Sample = pmsm::Sample<S, Time>;
   using Estimate = pmsm::Estimate<S, Time>;
   using Mechanical = mechanical::Estimator<S, MaxBetas, Time>;
+  using Surface = Stage1<S, MaxAlphas, false>;
+  using Salient = Stage1<S, MaxAlphas, true>;
   using Two = Vector<S, 2>;
+  /// Whether the data determine each of stage 1's unknowns: (R, L, lambda_m), salient
+  /// (R, L_d, L_q, lambda_m) in the first 3 or 4 entries.
+  using Identified1 = std::array<bool, 4>;
 
   explicit Estimator(const Config& cfg) : cfg_(cfg), problems_(cfg.validate()) {
     if (!problems_.ok()) {
       est_.status = SampleStatus::invalid_config;
       return;
     }
-    stage1_ = Stage1<S, MaxAlphas>(cfg_.stage1);
+    if (cfg_.salient) {
+      stage1_.template emplace<Salient>(cfg_.stage1);
+    } else {
+      stage1_.template emplace<Surface>(cfg_.stage1);
+    }
     typename Mechanical::Config m = cfg_.stage2;
     if (per_unit()) {
       const S lm0 = cfg_.stage1.drem.prior(2);
@@ -107,72 +125,77 @@ class Estimator {
     started_ = false;
     clock_.reset();
     stage1_converged_at_ = std::numeric_limits<Time>::quiet_NaN();
-    stage1_.reset();
+    on_stage1([](auto& st) { st.reset(); });
     stage2_.reset();
-    // The paper's torque carries stage 1's estimate: with the automatic start, stage 2 counts its
+    // A torque that carries stage 1's estimate: with the automatic start, stage 2 counts its
     // settling time from the moment stage 1 has converged.
-    if (!per_unit() && !cfg_.stage2.drem.start) stage2_.defer_start();
+    if (waits_for_stage1() && !cfg_.stage2.drem.start) stage2_.defer_start();
     est_ = Estimate{};
     publish(Time(0), SampleStatus::first);
   }
 
-  const Estimate& update(const Sample& s) {
-    if (!problems_.ok()) {
-      est_.status = SampleStatus::invalid_config;
-      return est_;
-    }
-    if (!(std::isfinite(s.t) && std::isfinite(s.theta) && std::isfinite(s.i_alpha) &&
-          std::isfinite(s.i_beta) && std::isfinite(s.u_alpha) && std::isfinite(s.u_beta))) {
-      return reject(SampleStatus::rejected_non_finite);
-    }
-    if (started_ && !(s.t - t_prev_ > Time(0))) return reject(SampleStatus::rejected_time);
-
-    const S e = S(cfg_.pole_pairs) * s.theta;
-    const Two c(std::cos(e), std::sin(e));
-    const Two i(s.i_alpha, s.i_beta);
-    const Two u(s.u_alpha, s.u_beta);
-    SampleStatus status = SampleStatus::accepted;
-    S h = S(-1);
-    if (!started_) {
-      started_ = true;
-      t_first_ = s.t;
-      stage1_.first(i, u, c, mu1(s.t));
-      status = SampleStatus::first;
-    } else {
-      h = clock_.step(t_prev_, s.t);
-      if (!stage1_.step(i, u, c, mu1(s.t), h)) status = SampleStatus::out_of_range;
-    }
-    t_prev_ = s.t;
-    if (!per_unit() && std::isnan(stage1_converged_at_) && stage1_.drem().converged()) {
-      stage1_converged_at_ = s.t;
-      if (!cfg_.stage2.drem.start) stage2_.set_origin(s.t);
-    }
-    // The same stamps: the same step.
-    const SampleStatus m = stage2_.update({s.t, s.theta, torque(i, c)}, h).status;
-    if (m == SampleStatus::out_of_range) status = m;
-    publish(s.t, status);
-    return est_;
-  }
+  DREM_HOT const Estimate& update(const Sample& s);
 
   const Estimate& estimate() const { return est_; }
   const Problems& problems() const { return problems_; }
   bool valid() const { return problems_.ok(); }
   const Config& config() const { return cfg_; }
-  const Stage1<S, MaxAlphas>& stage1() const { return stage1_; }
+  bool salient() const { return cfg_.salient; }
+  /// The surface motor's stage 1 (Config::salient false).
+  const Surface& stage1() const {
+    DREM_ASSERT(!cfg_.salient);
+    return *std::get_if<Surface>(&stage1_);
+  }
+  /// The salient motor's stage 1 (Config::salient true).
+  const Salient& salient_stage1() const {
+    DREM_ASSERT(cfg_.salient);
+    return *std::get_if<Salient>(&stage1_);
+  }
   const Mechanical& stage2() const { return stage2_; }
+  /// Which of stage 1's unknowns the data so far determine (Stage1::identified()).
+  Identified1 stage1_identified() const {
+    Identified1 out{};
+    if (!problems_.ok()) return out;
+    on_stage1([&out](const auto& st) {
+      const auto id = st.identified();
+      for (std::size_t i = 0; i < id.size(); ++i) out[i] = id[i];
+    });
+    return out;
+  }
 
  private:
   bool per_unit() const { return cfg_.stage2_torque == Stage2Torque::per_unit_flux; }
+  bool waits_for_stage1() const { return !per_unit() || cfg_.salient; }
 
-  S mu1(Time t) const {
-    return t - t_first_ >= Time(stage1_.start_after()) ? cfg_.stage1.drem.mu : S(0);
+  template <typename Fn>
+  decltype(auto) on_stage1(Fn&& fn) {
+    if (auto* s = std::get_if<Salient>(&stage1_)) return fn(*s);
+    return fn(*std::get_if<Surface>(&stage1_));
   }
+  template <typename Fn>
+  decltype(auto) on_stage1(Fn&& fn) const {
+    if (const auto* s = std::get_if<Salient>(&stage1_)) return fn(*s);
+    return fn(*std::get_if<Surface>(&stage1_));
+  }
+
+  S start_after1() const {
+    return on_stage1([](const auto& st) { return st.start_after(); });
+  }
+  S mu1(Time t) const { return t - t_first_ >= Time(start_after1()) ? cfg_.stage1.drem.mu : S(0); }
 
   // Stage 2's torque signal at this sample (i^T J x = -i_alpha x_beta + i_beta x_alpha).
   S torque(const Two& i, const Two& c) const {
     const S np = S(cfg_.pole_pairs);
+    if (cfg_.salient) {
+      const S i_q = -i(0) * c(1) + i(1) * c(0), i_d = i(0) * c(0) + i(1) * c(1);
+      const S dl = est_.L_d - est_.L_q;  // stage 1's estimates of the previous sample
+      if (!per_unit()) return np * (est_.lambda_m * i_q + dl * i_d * i_q);
+      const S r =
+          est_.lambda_m != S(0) && std::isfinite(dl / est_.lambda_m) ? dl / est_.lambda_m : S(0);
+      return np * i_q * (S(1) + r * i_d);
+    }
     if (per_unit()) return np * (-i(0) * c(1) + i(1) * c(0));
-    const auto& eta = stage1_.theta();
+    const auto& eta = std::get_if<Surface>(&stage1_)->theta();
     const Two lam = eta(1) * i + eta(2) * c;
     return np * (-i(0) * lam(1) + i(1) * lam(0));
   }
@@ -186,16 +209,24 @@ class Estimator {
   void publish(Time t, SampleStatus status) {
     est_.t = t;
     est_.status = status;
-    const auto& d1 = stage1_.drem();
-    const auto& eta1 = d1.theta();
-    est_.R = eta1(0);
-    est_.L = eta1(1);
-    est_.lambda_m = eta1(2);
-    est_.stage1.w = d1.w();
-    est_.stage1.delta = d1.delta();
-    est_.stage1.active = started_ && mu1(t) > S(0);
-    est_.stage1.converged = d1.converged();
-    est_.stage1.skipped = d1.skipped();
+    on_stage1([this, t](const auto& st) {
+      const auto& d1 = st.drem();
+      const auto& eta1 = d1.theta();
+      est_.R = eta1(0);
+      if constexpr (std::decay_t<decltype(st)>::Q == 4) {
+        est_.L_d = eta1(1);
+        est_.L_q = eta1(2);
+        est_.L = (eta1(1) + eta1(2)) / S(2);
+      } else {
+        est_.L = est_.L_d = est_.L_q = eta1(1);
+      }
+      est_.lambda_m = eta1(st.Q - 1);
+      est_.stage1.w = d1.w();
+      est_.stage1.delta = d1.delta();
+      est_.stage1.active = started_ && mu1(t) > S(0);
+      est_.stage1.converged = d1.converged();
+      est_.stage1.skipped = d1.skipped();
+    });
     const auto& m = stage2_.estimate();
     const S scale = per_unit() ? est_.lambda_m : S(1);
     est_.j = scale * m.j;
@@ -208,12 +239,12 @@ class Estimator {
     est_.stage2.delta = m.delta;
     est_.stage2.active = m.active;
     est_.stage2.skipped = stage2_.estimate().skipped;
-    est_.stage2.converged = m.converged && (per_unit() ? d1.converged() : true);
+    est_.stage2.converged = m.converged && (per_unit() ? est_.stage1.converged : true);
   }
 
   Config cfg_;
   Problems problems_;
-  Stage1<S, MaxAlphas> stage1_;
+  std::variant<Surface, Salient> stage1_;
   Mechanical stage2_;
   Estimate est_;
   StepClock<S, Time> clock_;  // the steps of both stages (stage 2 takes them from here)
@@ -222,5 +253,60 @@ class Estimator {
   Time stage1_converged_at_ = Time(0);
   bool started_ = false;
 };
+
+template <Real S, int MaxAlphas, int MaxBetas, Real Time>
+auto Estimator<S, MaxAlphas, MaxBetas, Time>::update(const Sample& s) -> const Estimate& {
+  if (!problems_.ok()) {
+    est_.status = SampleStatus::invalid_config;
+    return est_;
+  }
+  if (!(std::isfinite(s.t) && std::isfinite(s.theta) && std::isfinite(s.i_alpha) &&
+        std::isfinite(s.i_beta) && std::isfinite(s.u_alpha) && std::isfinite(s.u_beta))) {
+    return reject(SampleStatus::rejected_non_finite);
+  }
+  if (started_ && !(s.t - t_prev_ > Time(0))) return reject(SampleStatus::rejected_time);
+
+  const S e = S(cfg_.pole_pairs) * s.theta;
+  const Two c(std::cos(e), std::sin(e));
+  const Two i(s.i_alpha, s.i_beta);
+  const Two u(s.u_alpha, s.u_beta);
+  SampleStatus status = SampleStatus::accepted;
+  S h = S(-1);
+  if (!started_) {
+    started_ = true;
+    t_first_ = s.t;
+    const S mu = mu1(s.t);
+    on_stage1([&](auto& st) { st.first(i, u, c, mu); });
+    status = SampleStatus::first;
+  } else {
+    h = clock_.step(t_prev_, s.t);
+    const S mu = mu1(s.t);
+    if (!on_stage1([&](auto& st) { return st.step(i, u, c, mu, h); })) {
+      status = SampleStatus::out_of_range;
+    }
+  }
+  t_prev_ = s.t;
+  const bool converged1 = on_stage1([](const auto& st) { return st.drem().converged(); });
+  if (waits_for_stage1() && std::isnan(stage1_converged_at_) && converged1) {
+    stage1_converged_at_ = s.t;
+    if (!cfg_.stage2.drem.start) stage2_.set_origin(s.t);
+  }
+  // The same stamps: the same step.
+  const SampleStatus m = stage2_.update({s.t, s.theta, torque(i, c)}, h).status;
+  if (m == SampleStatus::out_of_range) status = m;
+  publish(s.t, status);
+  return est_;
+}
+
+// The project's own build compiles the common instances once (src/instances/pmsm.cpp), as it does
+// the friction models' (drem/models/mechanical/estimator.hpp).
+#if defined(DREM_PREBUILT_INSTANCES) && defined(__cpp_exceptions)
+extern template class Stage1<double, 4, false>;
+extern template class Stage1<double, 4, true>;
+extern template class Stage1<float, 4, false>;
+extern template class Stage1<float, 4, true>;
+extern template class Estimator<double, 4, 4, double>;
+extern template class Estimator<float, 4, 4, double>;
+#endif
 
 }  // namespace dremlib::pmsm
