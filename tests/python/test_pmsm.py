@@ -57,6 +57,47 @@ def test_run_in_chunks_continues_the_state():
     np.testing.assert_array_equal(np.concatenate([a.R, b.R]), whole.R)
 
 
+def salient_record(n=20000, rate=20000.0, R=2.0, Ld=0.006, Lq=0.014, lam=0.1):
+    """A salient PMSM's currents and voltages along a given angle: u = R i + lambda',
+    lambda = R(theta_e) (Ld i_d + lam, Lq i_q), i_d and i_q both varying; u_k held over
+    [t_k, t_k+1) as an inverter holds it (its integral over the step is lambda's increment plus
+    R times the current's, by the trapezoid)."""
+    t = np.arange(n) / rate
+    theta = 15 * t - 5 / 3 * np.cos(3 * t) + 5 / 3
+    c, s = np.cos(NP * theta), np.sin(NP * theta)
+    d, q = 0.5 * np.sin(50 * t), 1.0 + 0.3 * np.sin(20 * t)
+    i = np.vstack([d * c - q * s, d * s + q * c])
+    fd, fq = Ld * d + lam, Lq * q
+    flux = np.vstack([fd * c - fq * s, fd * s + fq * c])
+    h = 1 / rate
+    u = np.empty_like(i)
+    u[:, :-1] = np.diff(flux, axis=1) / h + R * (i[:, :-1] + i[:, 1:]) / 2
+    u[:, -1] = u[:, -2]
+    return t, theta, i, u
+
+
+def test_salient_equals_cli_and_identifies_Ld_and_Lq(tmp_path, drem_exe):
+    t, theta, i, u = salient_record()
+    write_csv(tmp_path / "in.csv", {"t": t, "theta": theta, "i_alpha": i[0], "i_beta": i[1],
+                                    "u_alpha": u[0], "u_beta": u[1]})
+    run_cli(drem_exe, "estimate", "pmsm", "--input", tmp_path / "in.csv", "--output",
+            tmp_path / "out.csv", "--set", f"motor.pole_pairs={NP}", "--set", "motor.salient=true")
+    cli = read_csv(tmp_path / "out.csv")
+    res = drem.pmsm.estimate(t, theta, i, u, pole_pairs=NP, salient=True)
+    assert list(res.columns)[:5] == ["t", "R", "Ld", "Lq", "lambda_m"]
+    assert "Ld_identified" in res.columns
+    assert list(cli) == list(res.columns)
+    for name in res.columns:
+        np.testing.assert_allclose(np.asarray(res[name], float), cli[name], rtol=1e-12,
+                                   atol=1e-12, err_msg=name)
+    # Measured: R 4e-9, Ld 4.6e-6, Lq 2.0e-6, lambda_m 1.5e-9 (the trapezoid's error in u).
+    truth = {"R": 2.0, "Ld": 0.006, "Lq": 0.014, "lambda_m": 0.1}
+    for name, value in truth.items():
+        assert abs(res[name][-1] / value - 1) < 1e-4, name
+        assert bool(res[name + "_identified"][-1]), name
+    assert drem.pmsm.Estimator(pole_pairs=NP, salient=True).columns == tuple(res.columns)
+
+
 @pytest.mark.parametrize("kwargs, match", [
     ({"stage1_gama": 1.0}, "unknown keyword argument 'stage1_gama'"),
     ({"gamma": 1.0}, "unknown keyword argument 'gamma'"),
