@@ -24,6 +24,10 @@ BENCHMARK(run_model<dremlib::bench::PmsmUpdate<double>>)->Name("pmsm_update/doub
 BENCHMARK(run_model<dremlib::bench::PmsmUpdate<float>>)->Name("pmsm_update/float");
 BENCHMARK(run_model<dremlib::bench::PmsmUpdate<double, false>>)
     ->Name("pmsm_update_defaults/double");
+BENCHMARK(run_model<dremlib::bench::PmsmUpdate<double, false, true>>)
+    ->Name("pmsm_update_salient/double");
+BENCHMARK(run_model<dremlib::bench::PmsmUpdate<float, false, true>>)
+    ->Name("pmsm_update_salient/float");
 BENCHMARK(run_model<dremlib::bench::ChirpUpdate<double>>)->Name("chirp_update/double");
 BENCHMARK(run_model<dremlib::bench::ChirpUpdate<float>>)->Name("chirp_update/float");
 BENCHMARK(run_model<dremlib::bench::ChirpUpdate<double, false>>)

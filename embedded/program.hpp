@@ -1,7 +1,9 @@
 // embedded/program.hpp: what the Cortex-M4F program computes, shared with the host float build
 // that checks it. It runs the PMSM estimator (both stages, drem's defaults, float) over the
-// recorded drive samples of DREM_SAMPLES_INC and emits one line per reported sample,
-// "k R L lambda_m j f tau_L", each value as its float bit pattern.
+// recorded drive samples of DREM_SAMPLES_INC, as the surface model and as the salient one
+// (motor.salient) side by side, and emits one line per reported sample,
+// "k R L lambda_m j f tau_L R' Ld Lq lambda_m' j' f' tau_L'" (the primed: the salient model's),
+// each value as its float bit pattern.
 #pragma once
 
 #include <cmath>
@@ -22,13 +24,18 @@ int run_program(Sink& sink) {
   pmsm::Config<S> cfg;
   cfg.pole_pairs = 5;
   pmsm::Estimator<S> est(cfg);
-  char buf[96];
+  cfg.salient = true;
+  pmsm::Estimator<S> salient(cfg);
+  char buf[160];
   bool finite = true;
   for (int k = 0; k < samples::count; ++k) {
     const float* d = samples::data[k];
-    const auto& e = est.update({k / samples::rate, d[0], d[1], d[2], d[3], d[4]});
+    const pmsm::Sample<S> s{k / samples::rate, d[0], d[1], d[2], d[3], d[4]};
+    const auto& e = est.update(s);
+    const auto& q = salient.update(s);
     if (k % 1000 == 999 || k == samples::count - 1) {
-      const S v[6] = {e.R, e.L, e.lambda_m, e.j, e.f, e.tau_L};
+      const S v[13] = {e.R,   e.L,   e.lambda_m, e.j, e.f, e.tau_L, q.R,
+                       q.L_d, q.L_q, q.lambda_m, q.j, q.f, q.tau_L};
       char* p = put_uint(buf, static_cast<std::uint32_t>(k));
       for (S x : v) {
         *p++ = ' ';

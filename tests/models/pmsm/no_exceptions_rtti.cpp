@@ -1,6 +1,6 @@
 // Built with -fno-exceptions -fno-rtti: both models (the mechanical model with each friction
-// model) instantiated for float and double and run on synthetic data; exit code 0 when the
-// mechanical estimates are right and the PMSM ones finite.
+// model, the PMSM surface and salient) instantiated for float and double and run on synthetic data;
+// exit code 0 when the mechanical estimates are right and the PMSM ones finite.
 #include <cmath>
 #include <cstdio>
 
@@ -14,6 +14,8 @@ int run() {
   cfg.pole_pairs = 4;
   dremlib::pmsm::Estimator<S> pmsm(cfg);
   dremlib::pmsm::Estimator<S> paper(dremlib::pmsm::Config<S>::paper());
+  cfg.salient = true;
+  dremlib::pmsm::Estimator<S> salient(cfg);
   const double j = 1e-4, f = 1e-3, tau = 0.02;
   for (int k = 0; k <= 20000; ++k) {
     const double t = k / 20e3;
@@ -29,12 +31,14 @@ int run() {
                                      S(std::cos(30 * t))};
     pmsm.update(s);
     paper.update(s);
+    salient.update(s);
   }
   const auto& e = mech.estimate();
   const double err = std::abs(double(e.j) / j - 1) + std::abs(double(e.f) / f - 1) +
                      std::abs(double(e.tau_L) / tau - 1);
   const bool finite =
-      std::isfinite(double(pmsm.estimate().R)) && std::isfinite(double(pmsm.estimate().j));
+      std::isfinite(double(pmsm.estimate().R)) && std::isfinite(double(pmsm.estimate().j)) &&
+      std::isfinite(double(salient.estimate().L_d)) && std::isfinite(double(salient.estimate().j));
   std::printf("%s: mechanical relative error %g, pmsm finite %d\n",
               sizeof(S) == 4 ? "float" : "double", err, finite ? 1 : 0);
   return (e.converged && err < 1e-3 && finite) ? 0 : 1;

@@ -1,7 +1,7 @@
 // The PMSM model allocates nothing after construction: operator new is counted over updates that
 // include a varying step length, rejected samples, the start of both stages and reset(), for
-// the defaults and the paper's settings, float and double (the mechanical model on its own:
-// tests/models/mechanical/test_no_allocation.cpp).
+// the defaults (surface and salient) and the paper's settings, float and double (the mechanical
+// model on its own: tests/models/mechanical/test_no_allocation.cpp).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -53,6 +53,9 @@ TEST(PmsmNoAllocation, updates_allocate_nothing) {
   pmsm_updates_do_not_allocate(f);
   pmsm_updates_do_not_allocate(dremlib::pmsm::Config<double>::paper());
   pmsm_updates_do_not_allocate(dremlib::pmsm::Config<float>::paper());
+  d.salient = f.salient = true;  // the salient motor's stage 1 and torque
+  pmsm_updates_do_not_allocate(d);
+  pmsm_updates_do_not_allocate(f);
 }
 
 }  // namespace

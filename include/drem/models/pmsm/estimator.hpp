@@ -134,7 +134,7 @@ class Estimator {
     publish(Time(0), SampleStatus::first);
   }
 
-  DREM_HOT const Estimate& update(const Sample& s);
+  const Estimate& update(const Sample& s);
 
   const Estimate& estimate() const { return est_; }
   const Problems& problems() const { return problems_; }
