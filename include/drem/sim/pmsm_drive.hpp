@@ -40,6 +40,8 @@
 //     while (drive.t() < 1.0) { const auto s = drive.step(); /* s.t, s.theta, s.i_alpha, ... */ }
 #pragma once
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -92,6 +94,60 @@ struct MeasurementNoise {
   }
 };
 
+/// The drive's own imperfections, each off by default (docs/pmsm.md has the error each causes).
+/// With all off the drive is the ideal one above, bit for bit.
+///   dead time:  each phase's applied voltage is off by -sign(i_x) vdc dead_time / T_pwm (the
+///               PWM period T_pwm is the control period), x = a, b, c of the amplitude-invariant
+///               Clarke transform, the sign of the current at t_k;
+///   delay:      the voltage applied over [t_k, t_{k+1}) is the command of t_{k - delay_periods}
+///               (0 before the first); the estimator is told the command, as a drive logs it;
+///   encoder:    theta_meas = floor(theta N / 2 pi) 2 pi / N + encoder_offset / n_p (N counts per
+///               revolution; the offset of its zero to the d-axis in electrical rad);
+///   current sensors on phases a and b: i_x,meas = (1 + current_gain_error) (i_x + offset_x),
+///               offset_a = current_offset, offset_b = 0, quantised to 2 adc_range / 2^adc_bits
+///               (noise.current added before them); i_alpha = i_a, i_beta = (i_a + 2 i_b) / sqrt 3.
+struct DriveImperfections {
+  static constexpr int max_delay = 8;
+  double vdc = 0.0;                 ///< DC-link voltage [V] (the dead time's voltage error)
+  double dead_time = 0.0;           ///< inverter dead time [s]
+  int delay_periods = 0;            ///< periods from command to applied voltage, 0..max_delay
+  long encoder_counts = 0;          ///< counts per revolution (0: the exact angle)
+  double encoder_offset = 0.0;      ///< the encoder's zero to the d-axis [electrical rad]
+  double current_offset = 0.0;      ///< offset of phase a's current sensor [A]
+  double current_gain_error = 0.0;  ///< relative gain error of both current sensors
+  int adc_bits = 0;                 ///< current ADC resolution (0: none)
+  double adc_range = 0.0;           ///< the current ADC's full scale +-adc_range [A]
+
+  bool dead_time_on() const { return dead_time > 0.0 && vdc > 0.0; }
+  bool sensors_on() const {
+    return current_offset != 0.0 || current_gain_error != 0.0 || adc_bits > 0;
+  }
+
+  /// Problems, one line each, naming the field; empty when usable.
+  std::vector<std::string> validate() const {
+    std::vector<std::string> problems;
+    const auto nonnegative = [&problems](double v, const char* name) {
+      if (!(std::isfinite(v) && v >= 0.0)) problems.push_back(std::string(name) + " must be >= 0");
+    };
+    nonnegative(vdc, "vdc");
+    nonnegative(dead_time, "dead_time");
+    if (delay_periods < 0 || delay_periods > max_delay) {
+      problems.push_back("delay_periods must be 0 to " + std::to_string(max_delay));
+    }
+    if (encoder_counts < 0) problems.push_back("encoder_counts must be >= 0");
+    if (!std::isfinite(encoder_offset)) problems.push_back("encoder_offset must be finite");
+    if (!std::isfinite(current_offset)) problems.push_back("current_offset must be finite");
+    if (!(std::isfinite(current_gain_error) && current_gain_error > -1.0)) {
+      problems.push_back("current_gain_error must be finite and > -1");
+    }
+    if (adc_bits < 0 || adc_bits > 32) problems.push_back("adc_bits must be 0 to 32");
+    if (adc_bits > 0 && !(std::isfinite(adc_range) && adc_range > 0.0)) {
+      problems.push_back("adc_range must be > 0 with adc_bits");
+    }
+    return problems;
+  }
+};
+
 struct DriveConfig {
   MotorParams motor;  ///< the true motor
   FocConfig foc;      ///< controller gains, references, limits
@@ -105,9 +161,10 @@ struct DriveConfig {
   std::function<double(double)> load_torque = [](double t) {
     return t >= paper_load_time ? paper_load_torque : 0.0;
   };
-  PmsmState initial_state;  ///< x(0); at rest, zero current by default
-  MeasurementNoise noise;   ///< none by default
-  bool wrap_angle = false;  ///< report theta mod 2 pi in [0, 2 pi) (the truth stays unwrapped)
+  PmsmState initial_state;   ///< x(0); at rest, zero current by default
+  MeasurementNoise noise;    ///< none by default
+  DriveImperfections drive;  ///< inverter and sensor imperfections, none by default
+  bool wrap_angle = false;   ///< report theta mod 2 pi in [0, 2 pi) (the truth stays unwrapped)
   CurrentFeedback current_feedback = CurrentFeedback::kMeasured;
   SpeedFeedback speed_feedback = SpeedFeedback::kTrue;
   IntegratorConfig integrator;  ///< dopri5 tolerances
@@ -136,6 +193,7 @@ struct DriveConfig {
     }
     if (!load_torque) problems.push_back("load_torque is empty");
     append(noise.validate(), "noise");
+    append(drive.validate(), "drive");
     const PmsmState& x = initial_state;
     if (!(std::isfinite(x.theta) && std::isfinite(x.omega) && std::isfinite(x.i_alpha) &&
           std::isfinite(x.i_beta))) {
@@ -229,9 +287,13 @@ class PmsmDrive {
     tr.f_c = m.f_c;
 
     // Sensors.
+    const DriveImperfections& dv = cfg_.drive;
     s.i_alpha = tr.i_alpha + noise_(cfg_.noise.current);
     s.i_beta = tr.i_beta + noise_(cfg_.noise.current);
-    s.theta = cfg_.wrap_angle ? wrap_two_pi(tr.theta) : tr.theta;
+    if (dv.sensors_on()) current_sensors(s.i_alpha, s.i_beta);
+    double theta_meas = tr.theta;
+    if (dv.encoder_counts > 0 || dv.encoder_offset != 0.0) theta_meas = encoder(tr.theta);
+    s.theta = cfg_.wrap_angle ? wrap_two_pi(theta_meas) : theta_meas;
 
     // Controller.
     FocMeasurement meas;
@@ -251,10 +313,12 @@ class PmsmDrive {
     s.control = foc_.update(meas);
     tr.u_alpha = s.control.u_alpha;
     tr.u_beta = s.control.u_beta;
+    if (dv.delay_periods > 0) delayed(tr.u_alpha, tr.u_beta);
+    if (dv.dead_time_on()) dead_time(tr.i_alpha, tr.i_beta, tr.u_alpha, tr.u_beta);
 
-    // What the estimator is told about the voltage.
-    s.u_alpha = cfg_.noise.voltage_scale * tr.u_alpha + noise_(cfg_.noise.voltage);
-    s.u_beta = cfg_.noise.voltage_scale * tr.u_beta + noise_(cfg_.noise.voltage);
+    // What the estimator is told about the voltage: the command.
+    s.u_alpha = cfg_.noise.voltage_scale * s.control.u_alpha + noise_(cfg_.noise.voltage);
+    s.u_beta = cfg_.noise.voltage_scale * s.control.u_beta + noise_(cfg_.noise.voltage);
 
     // Inverter holds u_k over [t_k, t_{k+1}); the plant evolves.
     const double t_left = std::nextafter(tk1, tk);
@@ -324,6 +388,60 @@ class PmsmDrive {
   /// tau_L(t), taken from the left at the interval's end t_left.
   double load(double t, double t_left) const { return cfg_.load_torque(t < t_left ? t : t_left); }
 
+  // The current sensors of phases a and b (DriveImperfections).
+  void current_sensors(double& i_alpha, double& i_beta) const {
+    const DriveImperfections& dv = cfg_.drive;
+    const double g = 1.0 + dv.current_gain_error;
+    double a = g * (i_alpha + dv.current_offset);
+    double b = g * (-0.5 * i_alpha + 0.5 * std::numbers::sqrt3 * i_beta);
+    if (dv.adc_bits > 0) {
+      const double lsb = 2.0 * dv.adc_range / std::ldexp(1.0, dv.adc_bits);
+      const auto quantise = [&](double x) {
+        return std::clamp(std::round(x / lsb) * lsb, -dv.adc_range, dv.adc_range);
+      };
+      a = quantise(a);
+      b = quantise(b);
+    }
+    i_alpha = a;
+    i_beta = (a + 2.0 * b) / std::numbers::sqrt3;
+  }
+
+  double encoder(double theta) const {
+    const DriveImperfections& dv = cfg_.drive;
+    double th = theta;
+    if (dv.encoder_counts > 0) {
+      const double count = 2.0 * std::numbers::pi / static_cast<double>(dv.encoder_counts);
+      th = std::floor(theta / count) * count;
+    }
+    return th + dv.encoder_offset / cfg_.motor.pole_pairs;
+  }
+
+  // The command of delay_periods periods ago (0 before the first).
+  void delayed(double& u_alpha, double& u_beta) {
+    const std::size_t n = history_.size();
+    history_[k_ % n] = {u_alpha, u_beta};
+    const auto d = static_cast<std::size_t>(cfg_.drive.delay_periods);
+    if (k_ < d) {
+      u_alpha = u_beta = 0.0;
+      return;
+    }
+    const auto& u = history_[(k_ - d) % n];
+    u_alpha = u[0];
+    u_beta = u[1];
+  }
+
+  // The dead time's voltage error from the phase currents' signs at t_k.
+  void dead_time(double i_alpha, double i_beta, double& u_alpha, double& u_beta) const {
+    const DriveImperfections& dv = cfg_.drive;
+    const double dv_x = dv.vdc * dv.dead_time * cfg_.control_rate;
+    const double ia = i_alpha, ib = -0.5 * i_alpha + 0.5 * std::numbers::sqrt3 * i_beta;
+    const double ic = -ia - ib;
+    const auto err = [dv_x](double i) { return i > 0.0 ? -dv_x : i < 0.0 ? dv_x : 0.0; };
+    const double ea = err(ia), eb = err(ib), ec = err(ic);
+    u_alpha += (2.0 / 3.0) * (ea - 0.5 * eb - 0.5 * ec);
+    u_beta += (eb - ec) / std::numbers::sqrt3;
+  }
+
   /// Karnopp's rule at zero speed, from the state x_: stuck (0) while |T - tau_L| <= f_s, else
   /// slipping the way of T - tau_L.
   int at_rest(double tau_L) const {
@@ -374,6 +492,7 @@ class PmsmDrive {
   std::size_t k_ = 0;
   double previous_theta_ = 0.0;
   int slip_ = 0;
+  std::array<std::array<double, 2>, DriveImperfections::max_delay + 1> history_{};
 };
 
 }  // namespace dremlib::sim

@@ -65,6 +65,18 @@ std::vector<Key<Cfg>> rows() {
        io::choice<Cfg, Stage2Torque>([](Cfg& c) -> Stage2Torque& { return c.stage2_torque; },
                                      {{"per_unit_flux", Stage2Torque::per_unit_flux},
                                       {"estimated_flux", Stage2Torque::estimated_flux}})});
+  k.push_back({"compensation.dead_time", "number",
+               "inverter dead time [s]: the logged command is corrected by -sign(i_x) vdc "
+               "dead_time / T_pwm per phase (with compensation.vdc)",
+               "compensation.dead_time", "",
+               io::value<Cfg, double>([](Cfg& c) -> double& { return c.compensation.dead_time; })});
+  k.push_back({"compensation.vdc", "number", "DC-link voltage [V] for compensation.dead_time",
+               "compensation.vdc", "",
+               io::value<Cfg, double>([](Cfg& c) -> double& { return c.compensation.vdc; })});
+  k.push_back({"compensation.delay_periods", "integer",
+               "samples from the logged command to the applied voltage (0 to 8)",
+               "compensation.delay_periods", "",
+               io::value<Cfg, int>([](Cfg& c) -> int& { return c.compensation.delay_periods; })});
   return k;
 }
 

@@ -2,6 +2,7 @@
 // bad rows, and `drem simulate pmsm`. The happy path must give exactly the library's numbers.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -324,6 +325,45 @@ TEST(PmsmCli, estimate_salient_writes_Ld_Lq_and_what_the_data_determine) {
     const bool warned = r.err.find("stage 1: the data do not determine Ld") != std::string::npos;
     EXPECT_EQ(warned, !varying) << r.err;
   }
+}
+
+// The drive's dead time (48 V, 1 us at 20 kHz) and one period of delay on the salient scenario,
+// noise off: with the defaults the log's commands bias stage 1 by several percent; with the
+// estimator's compensation stage 1 is within 2 % (measured: as without them, 2.0e-4). A
+// compensation key out of range is named.
+TEST(PmsmCli, compensation_removes_the_dead_time_and_the_delay) {
+  const std::vector<std::string> drive = {
+      "--set", "drive.vdc=48", "--set", "drive.dead_time=1e-6", "--set", "drive.delay_periods=1"};
+  const std::vector<std::string> comp = {"--set", "estimator.compensation.vdc=48",
+                                         "--set", "estimator.compensation.dead_time=1e-6",
+                                         "--set", "estimator.compensation.delay_periods=1"};
+  for (const bool compensated : {false, true}) {
+    TempDir dir;
+    std::vector<std::string> args = {"simulate", "pmsm-salient", "-o", (dir / "out").string()};
+    args.insert(args.end(), drive.begin(), drive.end());
+    if (compensated) args.insert(args.end(), comp.begin(), comp.end());
+    const auto r = run_drem(args, {.env = {{"DREM_PYTHON", "/nonexistent/python3"}}});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const std::string summary = read_file(dir / "out" / "summary.json");
+    double worst = 0;
+    for (const char* n : {"R", "Ld", "Lq", "lambda_m"}) {
+      worst = std::max(worst, rel_error(summary, n));
+    }
+    if (compensated) {
+      EXPECT_LT(worst, 0.02);
+    } else {
+      EXPECT_GT(worst, 0.05);  // measured 0.16 (R)
+    }
+  }
+  TempDir dir;
+  const auto bad = run_drem({"simulate", "pmsm-salient", "--set",
+                             "estimator.compensation.delay_periods=9", "-o", (dir / "o").string()});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("estimator.compensation.delay_periods"), std::string::npos) << bad.err;
+  const auto half = run_drem({"simulate", "pmsm-salient", "--set",
+                              "estimator.compensation.dead_time=1e-6", "-o", (dir / "p").string()});
+  EXPECT_EQ(half.exit_code, 2);
+  EXPECT_NE(half.err.find("estimator.compensation.dead_time"), std::string::npos) << half.err;
 }
 
 }  // namespace

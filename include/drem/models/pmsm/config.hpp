@@ -69,6 +69,36 @@ struct Stage1Config {
   }
 };
 
+/// Corrections for a log whose voltages are the controller's commands rather than the voltages
+/// the inverter applied (most drives), each off by default (docs/pmsm.md):
+///   delay_periods d: the voltage over [t_k, t_{k+1}) is the command logged at t_{k-d} (0 before);
+///   dead_time, vdc: each phase's voltage is off by -sign(i_x) vdc dead_time / T_pwm, x = a, b, c
+///                   of the amplitude-invariant Clarke transform, i_x from the logged currents,
+///                   T_pwm the sample spacing (the step before; the first sample is not corrected).
+template <Real S>
+struct Compensation {
+  static constexpr int max_delay = 8;
+  S dead_time = S(0);     ///< [s]
+  S vdc = S(0);           ///< [V]
+  int delay_periods = 0;  ///< 0..max_delay
+
+  bool dead_time_on() const { return dead_time > S(0) && vdc > S(0); }
+  bool on() const { return dead_time_on() || delay_periods > 0; }
+
+  /// Problems named by field: "dead_time", "vdc", "delay_periods".
+  Problems validate() const {
+    Problems p;
+    p.check(!(std::isfinite(dead_time) && dead_time >= S(0)), "dead_time",
+            "must be finite and >= 0 [s]");
+    p.check(!(std::isfinite(vdc) && vdc >= S(0)), "vdc", "must be finite and >= 0 [V]");
+    p.check(delay_periods < 0 || delay_periods > max_delay, "delay_periods",
+            "must be an integer from 0 to 8");
+    p.check((dead_time > S(0)) != (vdc > S(0)) && std::isfinite(dead_time) && std::isfinite(vdc),
+            "dead_time", "the dead-time compensation needs both dead_time and vdc");
+    return p;
+  }
+};
+
 template <Real S, int MaxAlphas = 4, int MaxBetas = 4>
 struct Config {
   /// n_p, the number of pole pairs: required (0 means not given).
@@ -80,6 +110,8 @@ struct Config {
   /// Stage 2 (j, f, tau_L), [Pyrkin2023] eqs. 12-14: the mechanical model; prior in physical units.
   mechanical::Config<S, MaxBetas> stage2;
   Stage2Torque stage2_torque = Stage2Torque::per_unit_flux;
+  /// The inverter's delay and dead time, for logged commands (off by default).
+  Compensation<S> compensation;
 
   /// [Pyrkin2023]'s settings (its motor has 5 pole pairs).
   static Config paper(int pole_pairs = 5) {
@@ -106,6 +138,7 @@ struct Config {
     p.check(pole_pairs < 1, "pole_pairs", "required: the number of pole pairs, a positive integer");
     p.append(stage1.validate(), "stage1");
     p.append(stage2.validate(), "stage2");
+    p.append(compensation.validate(), "compensation");
     p.check(stage2_torque != Stage2Torque::per_unit_flux &&
                 stage2_torque != Stage2Torque::estimated_flux,
             "stage2_torque", "unknown torque signal");

@@ -123,6 +123,7 @@ class Estimator {
   void reset() {
     if (!problems_.ok()) return;
     started_ = false;
+    commands_ = 0;
     clock_.reset();
     stage1_converged_at_ = std::numeric_limits<Time>::quiet_NaN();
     on_stage1([](auto& st) { st.reset(); });
@@ -200,6 +201,30 @@ class Estimator {
     return np * (-i(0) * lam(1) + i(1) * lam(0));
   }
 
+  // The voltage applied over [t_k, t_{k+1}) from the logged command u (Compensation): the
+  // command of delay_periods samples ago, plus the dead time's error for the currents' signs with
+  // T_pwm = h (h <= 0: none).
+  Two compensated(const Two& u, const Two& i, S h) {
+    const auto& comp = cfg_.compensation;
+    Two out = u;
+    if (comp.delay_periods > 0) {
+      const long n = long(history_.size());
+      history_[std::size_t(commands_ % n)] = u;
+      const long d = comp.delay_periods;
+      out = commands_ < d ? Two::Zero() : history_[std::size_t((commands_ - d) % n)];
+      ++commands_;
+    }
+    if (comp.dead_time_on() && h > S(0)) {
+      const S dv = comp.vdc * comp.dead_time / h;
+      const S ia = i(0), ib = S(-0.5) * i(0) + S(0.8660254037844386) * i(1), ic = -ia - ib;
+      const auto err = [dv](S x) { return x > S(0) ? -dv : x < S(0) ? dv : S(0); };
+      const S ea = err(ia), eb = err(ib), ec = err(ic);
+      out(0) += S(2) / S(3) * (ea - S(0.5) * eb - S(0.5) * ec);
+      out(1) += (eb - ec) / S(1.7320508075688772);
+    }
+    return out;
+  }
+
   const Estimate& reject(SampleStatus why) {
     ++est_.rejected;
     est_.status = why;
@@ -252,6 +277,8 @@ class Estimator {
   Time t_prev_ = Time(0);
   Time stage1_converged_at_ = Time(0);
   bool started_ = false;
+  std::array<Two, Compensation<S>::max_delay + 1> history_{};  // the logged commands (delay)
+  long commands_ = 0;
 };
 
 template <Real S, int MaxAlphas, int MaxBetas, Real Time>
@@ -269,17 +296,19 @@ auto Estimator<S, MaxAlphas, MaxBetas, Time>::update(const Sample& s) -> const E
   const S e = S(cfg_.pole_pairs) * s.theta;
   const Two c(std::cos(e), std::sin(e));
   const Two i(s.i_alpha, s.i_beta);
-  const Two u(s.u_alpha, s.u_beta);
+  Two u(s.u_alpha, s.u_beta);
   SampleStatus status = SampleStatus::accepted;
   S h = S(-1);
   if (!started_) {
     started_ = true;
     t_first_ = s.t;
+    if (cfg_.compensation.on()) u = compensated(u, i, S(0));
     const S mu = mu1(s.t);
     on_stage1([&](auto& st) { st.first(i, u, c, mu); });
     status = SampleStatus::first;
   } else {
     h = clock_.step(t_prev_, s.t);
+    if (cfg_.compensation.on()) u = compensated(u, i, h);
     const S mu = mu1(s.t);
     if (!on_stage1([&](auto& st) { return st.step(i, u, c, mu, h); })) {
       status = SampleStatus::out_of_range;
