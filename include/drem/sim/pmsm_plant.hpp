@@ -68,6 +68,9 @@ struct MotorParams {
   double f = 0.05;              ///< viscous friction coefficient [N m s]
   double f_c = 0.0;             ///< Coulomb friction [N m]
   std::optional<double> f_s{};  ///< static (breakaway) friction [N m], >= f_c; empty: f_c
+  /// The torque's factor: 1 for the paper's model (the torque n_p i^T J lam of its alpha-beta
+  /// quantities), 3/2 for a three-phase motor whose alpha-beta quantities are amplitude-invariant.
+  double torque_factor = 1.0;
   std::optional<double> L_d{};  ///< d-axis inductance [H] of a salient motor; empty: L
   std::optional<double> L_q{};  ///< q-axis inductance [H]; empty: L
 
@@ -81,8 +84,9 @@ struct MotorParams {
   /// (L_d + L_q) / 2, L for a surface motor (the controller's current-loop gains use it).
   double mean_inductance() const { return salient() ? 0.5 * (ld() + lq()) : L; }
 
-  /// Torque constant n_p lam_m [N m / A]: torque = n_p lam_m i_q (+ n_p (L_d - L_q) i_d i_q).
-  double torque_constant() const { return pole_pairs * lambda_m; }
+  /// Torque constant k n_p lam_m [N m / A], k = torque_factor: torque = k n_p lam_m i_q
+  /// (+ k n_p (L_d - L_q) i_d i_q).
+  double torque_constant() const { return torque_factor * pole_pairs * lambda_m; }
 
   /// The static friction f_s, f_c unless given.
   double static_friction() const { return f_s.value_or(f_c); }
@@ -105,6 +109,10 @@ struct MotorParams {
     if (L_d) positive(*L_d, "L_d");
     if (L_q) positive(*L_q, "L_q");
     positive(lambda_m, "lambda_m");
+    if (torque_factor != 1.0 && torque_factor != 1.5) {
+      problems.push_back("torque_factor must be 1 or 1.5 (got " + std::to_string(torque_factor) +
+                         ")");
+    }
     positive(j, "j");
     if (!(std::isfinite(f) && f >= 0.0)) {
       problems.push_back("f must be finite and >= 0 (got " + std::to_string(f) + ")");
@@ -176,9 +184,10 @@ class PmsmPlant {
     const double th_e = p_.pole_pairs * x[kTheta];
     const double c = std::cos(th_e), s = std::sin(th_e);
     const double i_q = -x[kIAlpha] * s + x[kIBeta] * c;
-    if (!p_.salient()) return p_.pole_pairs * p_.lambda_m * i_q;
+    const double k = p_.torque_factor * p_.pole_pairs;
+    if (!p_.salient()) return k * p_.lambda_m * i_q;
     const double i_d = x[kIAlpha] * c + x[kIBeta] * s;
-    return p_.pole_pairs * (p_.lambda_m * i_q + (p_.ld() - p_.lq()) * i_d * i_q);
+    return k * (p_.lambda_m * i_q + (p_.ld() - p_.lq()) * i_d * i_q);
   }
 
   /// Stator flux linkage lam = R(n_p theta) (L_d i_d + lam_m, L_q i_q) [Wb] (L i + lam_m C(theta)
@@ -213,7 +222,7 @@ class PmsmPlant {
     const double jc_a = -s;
     const double jc_b = c;
     const double np_lm = p_.pole_pairs * p_.lambda_m;
-    double torque = np_lm * (ia * jc_a + ib * jc_b);  // n_p lam_m i^T J C
+    double torque = p_.torque_factor * np_lm * (ia * jc_a + ib * jc_b);  // n_p lam_m i^T J C
     // Without Coulomb friction the term is +0, and x - (+0) is x bit for bit.
     const double coulomb = p_.f_c > 0.0 && direction != 0 ? direction * p_.f_c : 0.0;
     dxdt[kTheta] = w;
@@ -230,7 +239,7 @@ class PmsmPlant {
       const double di_q = (-p_.R * i_q - w_e * (l_d * i_d + p_.lambda_m) + u_q) / l_q;
       dxdt[kIAlpha] = c * di_d - s * di_q - w_e * ib;
       dxdt[kIBeta] = s * di_d + c * di_q + w_e * ia;
-      torque += p_.pole_pairs * (l_d - l_q) * i_d * i_q;
+      torque += p_.torque_factor * p_.pole_pairs * (l_d - l_q) * i_d * i_q;
     }
     dxdt[kOmega] = (-p_.f * w + torque - coulomb - in.tau_L) / p_.j;
   }

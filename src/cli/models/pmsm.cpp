@@ -65,6 +65,15 @@ std::vector<Key<Cfg>> rows() {
        io::choice<Cfg, Stage2Torque>([](Cfg& c) -> Stage2Torque& { return c.stage2_torque; },
                                      {{"per_unit_flux", Stage2Torque::per_unit_flux},
                                       {"estimated_flux", Stage2Torque::estimated_flux}})});
+  k.push_back(
+      {"motor.clarke", "string",
+       "the log's alpha-beta convention: power (torque n_p i^T J lambda, the paper's) or amplitude "
+       "(a three-phase motor's amplitude-invariant alpha-beta: torque 3/2 of it)",
+       "clarke", "",
+       io::choice<Cfg, dremlib::pmsm::Clarke>(
+           [](Cfg& c) -> dremlib::pmsm::Clarke& { return c.clarke; },
+           {{"power", dremlib::pmsm::Clarke::power},
+            {"amplitude", dremlib::pmsm::Clarke::amplitude}})});
   k.push_back({"compensation.dead_time", "number",
                "inverter dead time [s]: the logged command is corrected by -sign(i_x) vdc "
                "dead_time / T_pwm per phase (with compensation.vdc)",

@@ -89,6 +89,12 @@ const KeyTable<PmsmRun>& run_table() {
                  [](R& r) -> double& { return r.drive.motor.lambda_m; }),
           {"motor.pole_pairs", "integer", "pole pairs", "", "",
            io::value<R, int>([](R& r) -> int& { return r.drive.motor.pole_pairs; })},
+          {"motor.clarke", "string",
+           "power (the torque n_p i^T J lambda of the alpha-beta quantities, the paper's) or "
+           "amplitude (a three-phase motor in amplitude-invariant alpha-beta: 3/2 of it)",
+           "", "",
+           io::choice<R, double>([](R& r) -> double& { return r.drive.motor.torque_factor; },
+                                 {{"power", 1.0}, {"amplitude", 1.5}})},
           number("motor.j", "rotor inertia [kg m^2]",
                  [](R& r) -> double& { return r.drive.motor.j; }),
           number("motor.f", "viscous friction [N m s]",

@@ -366,4 +366,30 @@ TEST(PmsmCli, compensation_removes_the_dead_time_and_the_delay) {
   EXPECT_NE(half.err.find("estimator.compensation.dead_time"), std::string::npos) << half.err;
 }
 
+// A three-phase motor logged in amplitude-invariant alpha-beta (the torque 3/2 n_p i^T J lambda):
+// motor.clarke = "amplitude" gives j, f, tau_L in SI; the default reads the same log's torque as
+// n_p i^T J lambda and gives them 2/3 of it; stage 1 is the same (measured: 3.4e-5, 1.3e-4, 7.6e-6
+// and 0.333 for each).
+TEST(PmsmCli, motor_clarke_sets_the_torque_factor) {
+  for (const bool amplitude : {false, true}) {
+    TempDir dir;
+    std::vector<std::string> args = {"simulate", "pmsm-salient",
+                                     "-o",       (dir / "out").string(),
+                                     "--set",    "motor.clarke=\"amplitude\""};
+    if (amplitude) args.insert(args.end(), {"--set", "estimator.motor.clarke=\"amplitude\""});
+    const auto r = run_drem(args, {.env = {{"DREM_PYTHON", "/nonexistent/python3"}}});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const std::string summary = read_file(dir / "out" / "summary.json");
+    EXPECT_LT(rel_error(summary, "R"), 1e-3);
+    EXPECT_LT(rel_error(summary, "Lq"), 1e-3);
+    for (const char* n : {"j", "f", "tau_L"}) {
+      if (amplitude) {
+        EXPECT_LT(rel_error(summary, n), 1e-3) << n;
+      } else {
+        EXPECT_NEAR(rel_error(summary, n), 1.0 / 3.0, 1e-3) << n;
+      }
+    }
+  }
+}
+
 }  // namespace

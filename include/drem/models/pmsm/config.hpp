@@ -69,6 +69,18 @@ struct Stage1Config {
   }
 };
 
+/// The Clarke transform of the log's alpha-beta quantities, which sets the torque's factor:
+/// power-invariant (T = n_p i^T J lambda, the paper's model and drem's simulator), or
+/// amplitude-invariant for a three-phase motor (T = 3/2 n_p i^T J lambda). Stage 2's j, f, tau_L
+/// are in SI for the log's convention; stage 1's R, L are the same in both, lambda_m is the log's.
+enum class Clarke { power, amplitude };
+
+/// The torque's factor for a Clarke convention: 1 or 3/2.
+template <Real S>
+constexpr S torque_factor(Clarke c) {
+  return c == Clarke::amplitude ? S(1.5) : S(1);
+}
+
 /// Corrections for a log whose voltages are the controller's commands rather than the voltages
 /// the inverter applied (most drives), each off by default (docs/pmsm.md):
 ///   delay_periods d: the voltage over [t_k, t_{k+1}) is the command logged at t_{k-d} (0 before);
@@ -106,6 +118,8 @@ struct Config {
   /// A salient motor (L_d != L_q): stage 1 estimates (R, L_d, L_q, lambda_m) and stage 2's torque
   /// carries the reluctance term (stage1.hpp). The prior stays (R, L, lambda_m), L for both axes.
   bool salient = false;
+  /// The log's alpha-beta convention: the torque's factor (above).
+  Clarke clarke = Clarke::power;
   Stage1Config<S, MaxAlphas> stage1;
   /// Stage 2 (j, f, tau_L), [Pyrkin2023] eqs. 12-14: the mechanical model; prior in physical units.
   mechanical::Config<S, MaxBetas> stage2;
@@ -139,6 +153,7 @@ struct Config {
     p.append(stage1.validate(), "stage1");
     p.append(stage2.validate(), "stage2");
     p.append(compensation.validate(), "compensation");
+    p.check(clarke != Clarke::power && clarke != Clarke::amplitude, "clarke", "unknown transform");
     p.check(stage2_torque != Stage2Torque::per_unit_flux &&
                 stage2_torque != Stage2Torque::estimated_flux,
             "stage2_torque", "unknown torque signal");

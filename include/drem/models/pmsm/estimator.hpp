@@ -18,7 +18,8 @@
 // n_p i^T J C(theta) (= T / lambda_m), whose estimates (j, f, tau_L) / lambda_m are multiplied by
 // stage 1's lambda_m-hat; or the paper's T-hat = n_p i^T J lambda-hat with lambda-hat = L-hat i +
 // lambda_m-hat C(theta) (eq. 13). (n_p i^T J lambda = n_p lambda_m i^T J C since i^T J i = 0.)
-// A salient motor's torque is n_p (lambda_m i_q + (L_d - L_q) i_d i_q): per unit flux
+// With Config::clarke = amplitude (a three-phase motor's amplitude-invariant log) the torque is
+// 3/2 of these. A salient motor's torque is n_p (lambda_m i_q + (L_d - L_q) i_d i_q): per unit flux
 // n_p i_q (1 + (L_d-hat - L_q-hat) / lambda_m-hat i_d), which carries stage 1's estimates, so with
 // the automatic start stage 2 counts its settling time from stage 1's convergence, as with the
 // paper's torque.
@@ -186,7 +187,7 @@ class Estimator {
 
   // Stage 2's torque signal at this sample (i^T J x = -i_alpha x_beta + i_beta x_alpha).
   S torque(const Two& i, const Two& c) const {
-    const S np = S(cfg_.pole_pairs);
+    const S np = S(cfg_.pole_pairs) * torque_factor<S>(cfg_.clarke);
     if (cfg_.salient) {
       const S i_q = -i(0) * c(1) + i(1) * c(0), i_d = i(0) * c(0) + i(1) * c(1);
       const S dl = est_.L_d - est_.L_q;  // stage 1's estimates of the previous sample
