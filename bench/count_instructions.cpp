@@ -56,6 +56,7 @@ constexpr Entry kWorkloads[] = {
     {"pmsm_update_defaults/float", run_model<PmsmUpdate<float, false>>},
     {"pmsm_update_salient/double", run_model<PmsmUpdate<double, false, true>>},
     {"pmsm_update_salient/float", run_model<PmsmUpdate<float, false, true>>},
+    {"pmsm_update_salient_drift/double", run_model<PmsmUpdate<double, false, true, true>>},
     {"chirp_update/double", run_model<ChirpUpdate<double>>},
     {"chirp_update/float", run_model<ChirpUpdate<float>>},
     {"chirp_update_defaults/double", run_model<ChirpUpdate<double, false>>},

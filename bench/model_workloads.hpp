@@ -91,8 +91,8 @@ Replay<Sample> paper_drive_window(ToSample to_sample, Warm warm) {
 /// at 100 kHz ([Pyrkin2023]); warm-up to 0.41 s (stage 2 starts at 0.4 s), replay of [0.41, 0.45).
 /// Paper = false: the defaults (Config{}, what `drem estimate pmsm` runs) on the same samples;
 /// Salient: the defaults with motor.salient = true (stage 1 estimates R, Ld, Lq, lambda_m), on the
-/// same samples.
-template <typename S, bool Paper = true, bool Salient = false>
+/// same samples; Drift: and stage1.track_drift = true.
+template <typename S, bool Paper = true, bool Salient = false, bool Drift = false>
 class PmsmUpdate {
  public:
   PmsmUpdate() : est_(make_config()) {
@@ -113,6 +113,7 @@ class PmsmUpdate {
     pmsm::Config<S> c;  // the defaults, which `drem estimate pmsm` uses
     c.pole_pairs = np;
     c.salient = Salient;
+    c.stage1.track_drift = Drift;
     return c;
   }
   pmsm::Estimator<S> est_;

@@ -58,7 +58,7 @@ class Stream : public RowStream<Est, &columns::pmsm_row<Est>> {
 
  private:
   explicit Stream(const Cfg& c)
-      : RowStream(c, columns::pmsm_columns(c.stage2.friction, c.salient)) {}
+      : RowStream(c, columns::pmsm_columns(c.stage2.friction, c.salient, c.R_ref > 0)) {}
 };
 
 }  // namespace

@@ -286,7 +286,7 @@ std::shared_ptr<ComparisonRecord> record_pmsm(const dremlib::sim::DriveConfig& d
   for (long k = 0; k <= n; ++k) {
     const auto s = sim.step();
     samples.push_back({s.t, s.theta, s.i_alpha, s.i_beta, s.u_alpha, s.u_beta});
-    truth.insert(truth.end(), {m.R, m.L, m.lambda_m, m.j, m.f, s.truth.tau_L});
+    truth.insert(truth.end(), {s.truth.R, m.L, s.truth.lambda_m, m.j, m.f, s.truth.tau_L});
   }
   auto rec = pmsm_record(cfg, samples, truth, load);
   rec->noisy = nz.current > 0 || nz.voltage > 0 || nz.voltage_scale != 1.0;

@@ -276,12 +276,12 @@ class PmsmDrive {
     tr.i_alpha = x_[PmsmPlant::kIAlpha];
     tr.i_beta = x_[PmsmPlant::kIBeta];
     tr.tau_L = cfg_.load_torque(tk);
-    tr.torque = plant_.electromagnetic_torque(x_);
-    tr.R = m.R;
+    tr.torque = plant_.electromagnetic_torque(x_, tk);
+    tr.R = m.R_at(tk);
     tr.L = m.mean_inductance();
     tr.L_d = m.ld();
     tr.L_q = m.lq();
-    tr.lambda_m = m.lambda_m;
+    tr.lambda_m = m.lambda_m_at(tk);
     tr.j = m.j;
     tr.f = m.f;
     tr.f_c = m.f_c;
@@ -328,7 +328,7 @@ class PmsmDrive {
       integrate_with_friction(ua, ub, t_left, tk, tk1);
     } else {
       const auto rhs = [this, ua, ub, t_left](const State& x, State& dxdt, double t) {
-        plant_.derivative(x, {ua, ub, load(t, t_left)}, dxdt);
+        plant_.derivative(x, {ua, ub, load(t, t_left), t}, dxdt);
       };
       integrator_.integrate(rhs, x_, tk, tk1);
     }
@@ -444,8 +444,8 @@ class PmsmDrive {
 
   /// Karnopp's rule at zero speed, from the state x_: stuck (0) while |T - tau_L| <= f_s, else
   /// slipping the way of T - tau_L.
-  int at_rest(double tau_L) const {
-    const double net = plant_.electromagnetic_torque(x_) - tau_L;
+  int at_rest(double tau_L, double t = 0.0) const {
+    const double net = plant_.electromagnetic_torque(x_, t) - tau_L;
     if (!(std::abs(net) > cfg_.motor.static_friction())) return 0;
     return net > 0.0 ? 1 : -1;
   }
@@ -464,21 +464,21 @@ class PmsmDrive {
       }
       const int slip = slip_;
       const auto rhs = [this, ua, ub, t_left, slip](const State& x, State& dxdt, double ts) {
-        plant_.derivative(x, {ua, ub, load(ts, t_left)}, dxdt, slip);
+        plant_.derivative(x, {ua, ub, load(ts, t_left), ts}, dxdt, slip);
       };
       // Slipping: the speed reaches zero; stuck: |T - tau_L| reaches f_s.
       const auto event = [this, t_left, slip, f_s](const State& x, double ts) {
         if (slip != 0) return slip * x[PmsmPlant::kOmega];
-        return f_s - std::abs(plant_.electromagnetic_torque(x) - load(ts, t_left));
+        return f_s - std::abs(plant_.electromagnetic_torque(x, ts) - load(ts, t_left));
       };
       const auto stop = integrator_.integrate_until(rhs, x_, t, t1, event);
       t = stop.t;
       if (!stop.event) break;
       if (slip != 0) {
         x_[PmsmPlant::kOmega] = 0.0;
-        slip_ = at_rest(load(t, t_left));
+        slip_ = at_rest(load(t, t_left), t);
       } else {
-        slip_ = plant_.electromagnetic_torque(x_) - load(t, t_left) > 0.0 ? 1 : -1;
+        slip_ = plant_.electromagnetic_torque(x_, t) - load(t, t_left) > 0.0 ? 1 : -1;
       }
     }
   }

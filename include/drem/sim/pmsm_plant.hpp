@@ -71,12 +71,35 @@ struct MotorParams {
   /// The torque's factor: 1 for the paper's model (the torque n_p i^T J lam of its alpha-beta
   /// quantities), 3/2 for a three-phase motor whose alpha-beta quantities are amplitude-invariant.
   double torque_factor = 1.0;
+  /// Drift of R and lam_m (a winding that warms up): R(t) = R (1 + R_drift g(t)),
+  /// lam_m(t) = lam_m (1 + lambda_m_drift g(t)), g = t / drift_time (linear) or
+  /// 1 - exp(-t / drift_time) (first order). 0: constant (the default).
+  double R_drift = 0.0;
+  double lambda_m_drift = 0.0;
+  bool drift_first_order = false;  ///< the shape of g: first order, else linear
+  double drift_time = 1.0;      ///< [s]: the time of the full linear change, or the time constant
   std::optional<double> L_d{};  ///< d-axis inductance [H] of a salient motor; empty: L
   std::optional<double> L_q{};  ///< q-axis inductance [H]; empty: L
 
   /// The paper's motor (identical to the defaults).
   static MotorParams paper() { return MotorParams{}; }
 
+  bool drifts() const { return R_drift != 0.0 || lambda_m_drift != 0.0; }
+  /// g(t) and g'(t) of the drift.
+  double drift(double t) const {
+    return drift_first_order ? -std::expm1(-t / drift_time) : t / drift_time;
+  }
+  double drift_rate(double t) const {
+    return drift_first_order ? std::exp(-t / drift_time) / drift_time : 1.0 / drift_time;
+  }
+  /// R and lam_m at time t (R, lam_m without drift, bit for bit), and d lam_m / dt.
+  double R_at(double t) const { return R_drift == 0.0 ? R : R * (1.0 + R_drift * drift(t)); }
+  double lambda_m_at(double t) const {
+    return lambda_m_drift == 0.0 ? lambda_m : lambda_m * (1.0 + lambda_m_drift * drift(t));
+  }
+  double lambda_m_rate(double t) const {
+    return lambda_m_drift == 0.0 ? 0.0 : lambda_m * lambda_m_drift * drift_rate(t);
+  }
   double ld() const { return L_d.value_or(L); }
   double lq() const { return L_q.value_or(L); }
   /// L_d != L_q: the rotor-frame equations (the surface motor's are the paper's).
@@ -107,6 +130,13 @@ struct MotorParams {
     positive(R, "R");
     positive(L, "L");
     if (L_d) positive(*L_d, "L_d");
+    positive(drift_time, "drift_time");
+    if (!(std::isfinite(R_drift) && R_drift > -1.0)) {
+      problems.push_back("R_drift must be finite and > -1");
+    }
+    if (!(std::isfinite(lambda_m_drift) && lambda_m_drift > -1.0)) {
+      problems.push_back("lambda_m_drift must be finite and > -1");
+    }
     if (L_q) positive(*L_q, "L_q");
     positive(lambda_m, "lambda_m");
     if (torque_factor != 1.0 && torque_factor != 1.5) {
@@ -153,6 +183,7 @@ class PmsmPlant {
     double u_alpha = 0.0;  ///< [V]
     double u_beta = 0.0;   ///< [V]
     double tau_L = 0.0;    ///< load torque [N m]
+    double t = 0.0;        ///< time [s] (the drift of R and lam_m)
   };
 
   explicit PmsmPlant(const MotorParams& params) : p_(params) {}
@@ -180,27 +211,27 @@ class PmsmPlant {
 
   /// Electromagnetic torque n_p i^T J lam [N m]: n_p lam_m i^T J C(theta) for a surface motor,
   /// n_p (lam_m i_q + (L_d - L_q) i_d i_q) for a salient one.
-  double electromagnetic_torque(const State& x) const {
+  double electromagnetic_torque(const State& x, double t = 0.0) const {
     const double th_e = p_.pole_pairs * x[kTheta];
     const double c = std::cos(th_e), s = std::sin(th_e);
     const double i_q = -x[kIAlpha] * s + x[kIBeta] * c;
     const double k = p_.torque_factor * p_.pole_pairs;
-    if (!p_.salient()) return k * p_.lambda_m * i_q;
+    const double lm = p_.lambda_m_at(t);
+    if (!p_.salient()) return k * lm * i_q;
     const double i_d = x[kIAlpha] * c + x[kIBeta] * s;
-    return k * (p_.lambda_m * i_q + (p_.ld() - p_.lq()) * i_d * i_q);
+    return k * (lm * i_q + (p_.ld() - p_.lq()) * i_d * i_q);
   }
 
   /// Stator flux linkage lam = R(n_p theta) (L_d i_d + lam_m, L_q i_q) [Wb] (L i + lam_m C(theta)
   /// for a surface motor).
-  std::array<double, 2> flux(const State& x) const {
+  std::array<double, 2> flux(const State& x, double t = 0.0) const {
     const double th_e = p_.pole_pairs * x[kTheta];
     const double c = std::cos(th_e), s = std::sin(th_e);
-    if (!p_.salient()) {
-      return {p_.L * x[kIAlpha] + p_.lambda_m * c, p_.L * x[kIBeta] + p_.lambda_m * s};
-    }
+    const double lm = p_.lambda_m_at(t);
+    if (!p_.salient()) return {p_.L * x[kIAlpha] + lm * c, p_.L * x[kIBeta] + lm * s};
     const double i_d = x[kIAlpha] * c + x[kIBeta] * s;
     const double i_q = -x[kIAlpha] * s + x[kIBeta] * c;
-    const double l_d = p_.ld() * i_d + p_.lambda_m, l_q = p_.lq() * i_q;
+    const double l_d = p_.ld() * i_d + lm, l_q = p_.lq() * i_q;
     return {c * l_d - s * l_q, s * l_d + c * l_q};
   }
 
@@ -221,22 +252,26 @@ class PmsmPlant {
     // J C(theta) = (-sin n_p theta, cos n_p theta).
     const double jc_a = -s;
     const double jc_b = c;
-    const double np_lm = p_.pole_pairs * p_.lambda_m;
+    const double r = p_.R_at(in.t);
+    const double np_lm = p_.pole_pairs * p_.lambda_m_at(in.t);
     double torque = p_.torque_factor * np_lm * (ia * jc_a + ib * jc_b);  // n_p lam_m i^T J C
     // Without Coulomb friction the term is +0, and x - (+0) is x bit for bit.
     const double coulomb = p_.f_c > 0.0 && direction != 0 ? direction * p_.f_c : 0.0;
+    // A drifting lam_m adds lam_m' C(theta) to the flux's rate (0 without drift: x - 0 is x).
+    const double dlm = p_.lambda_m_rate(in.t);
     dxdt[kTheta] = w;
     if (!p_.salient()) {
-      dxdt[kIAlpha] = (-p_.R * ia - np_lm * w * jc_a + in.u_alpha) / p_.L;
-      dxdt[kIBeta] = (-p_.R * ib - np_lm * w * jc_b + in.u_beta) / p_.L;
+      dxdt[kIAlpha] = (-r * ia - np_lm * w * jc_a - dlm * c + in.u_alpha) / p_.L;
+      dxdt[kIBeta] = (-r * ib - np_lm * w * jc_b - dlm * s + in.u_beta) / p_.L;
     } else {
       // The rotor frame (file comment).
       const double w_e = p_.pole_pairs * w;
       const double l_d = p_.ld(), l_q = p_.lq();
       const double i_d = c * ia + s * ib, i_q = -s * ia + c * ib;
       const double u_d = c * in.u_alpha + s * in.u_beta, u_q = -s * in.u_alpha + c * in.u_beta;
-      const double di_d = (-p_.R * i_d + w_e * l_q * i_q + u_d) / l_d;
-      const double di_q = (-p_.R * i_q - w_e * (l_d * i_d + p_.lambda_m) + u_q) / l_q;
+      const double lm = p_.lambda_m_at(in.t);
+      const double di_d = (-r * i_d + w_e * l_q * i_q - dlm + u_d) / l_d;
+      const double di_q = (-r * i_q - w_e * (l_d * i_d + lm) + u_q) / l_q;
       dxdt[kIAlpha] = c * di_d - s * di_q - w_e * ib;
       dxdt[kIBeta] = s * di_d + c * di_q + w_e * ia;
       torque += p_.torque_factor * p_.pole_pairs * (l_d - l_q) * i_d * i_q;

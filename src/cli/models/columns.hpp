@@ -40,14 +40,16 @@ inline std::vector<std::string> stage1_parameters(bool salient) {
 /// stage1_converged, stage2_converged for the viscous model (the default); with
 /// Coulomb friction f_c after f (f_pos, f_neg in f's place for the asymmetric model), and
 /// NAME_identified for stage 2's parameters at the end (docs/outputs.md). A salient motor has
-/// Ld, Lq in L's place and NAME_identified for every parameter, both stages'.
-inline std::vector<std::string> pmsm_columns(dremlib::mechanical::Friction f,
-                                             bool salient = false) {
+/// Ld, Lq in L's place and NAME_identified for every parameter, both stages'. With a reference
+/// resistance (motor.R_ref) the winding temperature T_winding leads the diagnostics.
+inline std::vector<std::string> pmsm_columns(dremlib::mechanical::Friction f, bool salient = false,
+                                             bool temperature = false) {
   std::vector<std::string> c = stage1_parameters(salient);
   const std::size_t first = c.size();
   const auto p = stage2_parameters(f);
   c.insert(c.end(), p.begin(), p.end());
   const std::size_t parameters = c.size();
+  if (temperature) c.emplace_back("T_winding");
   for (const char* d : {"stage1_w", "stage2_w", "stage1_converged", "stage2_converged"}) {
     c.emplace_back(d);
   }
@@ -155,13 +157,15 @@ std::size_t identified_row(const Mechanical& m, std::span<double> out, std::size
   return i;
 }
 
-/// Fills the pmsm_columns(est.stage2().friction(), est.salient()) of the newest estimate.
+/// Fills the pmsm_columns(est.stage2().friction(), est.salient(), R_ref > 0) of the newest
+/// estimate.
 template <typename Est>
 void pmsm_row(const Est& est, std::span<double> out) {
   const auto& e = est.estimate();
   const bool salient = est.salient();
   std::size_t i = stage1_row(e, salient, out, 0);
   i = parameters_row(e, est.stage2().friction(), out, i);
+  if (est.config().R_ref > 0) out[i++] = e.T_winding;
   out[i++] = e.stage1.w;
   out[i++] = e.stage2.w;
   out[i++] = e.stage1.converged ? 1.0 : 0.0;

@@ -48,6 +48,16 @@ std::vector<Key<Cfg>> rows() {
        io::hold<Cfg>([](Cfg& c) -> dremlib::Hold& { return c.stage1.current_hold; })},
       {"stage1.angle_hold", "string", "hold of C(theta)", "stage1.angle_hold", "",
        io::hold<Cfg>([](Cfg& c) -> dremlib::Hold& { return c.stage1.angle_hold; })},
+      {"stage1.track_drift", "boolean",
+       "follow R and lambda_m that drift (forgetting at stage1.forgetting, or a fifth of the "
+       "slowest pole); stage 2 then takes the torque with the current lambda_m",
+       "stage1.track_drift", "",
+       io::value<Cfg, bool>([](Cfg& c) -> bool& { return c.stage1.track_drift; })},
+      {"motor.R_ref", "number",
+       "winding resistance [Ohm] at motor.T_ref: adds the column T_winding (copper's alpha)",
+       "R_ref", "", io::value<Cfg, double>([](Cfg& c) -> double& { return c.R_ref; })},
+      {"motor.T_ref", "number", "temperature [deg C] of motor.R_ref", "T_ref", "",
+       io::value<Cfg, double>([](Cfg& c) -> double& { return c.T_ref; })},
   };
   for (auto& d : nest<Cfg, Drem>(mechanical_keys::drem_keys("prior (R, L, lambda_m)"), "stage1.",
                                  "stage1", [](Cfg& c) -> Drem& { return c.stage1.drem; })) {
@@ -123,7 +133,8 @@ namespace {
 class Pmsm final : public Model {
  public:
   explicit Pmsm(const dremlib::pmsm::Config<double>& cfg)
-      : est_(cfg), columns_(columns::pmsm_columns(cfg.stage2.friction, cfg.salient)) {}
+      : est_(cfg),
+        columns_(columns::pmsm_columns(cfg.stage2.friction, cfg.salient, cfg.R_ref > 0)) {}
 
   std::vector<std::string> inputs() const override {
     return {"theta", "i_alpha", "i_beta", "u_alpha", "u_beta"};

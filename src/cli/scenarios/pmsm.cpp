@@ -95,6 +95,16 @@ const KeyTable<PmsmRun>& run_table() {
            "", "",
            io::choice<R, double>([](R& r) -> double& { return r.drive.motor.torque_factor; },
                                  {{"power", 1.0}, {"amplitude", 1.5}})},
+          number("motor.R_drift", "R(t) = R (1 + R_drift g(t)): the relative change of R",
+                 [](R& r) -> double& { return r.drive.motor.R_drift; }),
+          number("motor.lambda_m_drift", "lambda_m(t) = lambda_m (1 + lambda_m_drift g(t))",
+                 [](R& r) -> double& { return r.drive.motor.lambda_m_drift; }),
+          {"motor.drift_shape", "string",
+           "g(t): linear (t / drift_time) or first_order (1 - exp(-t / drift_time))", "", "",
+           io::choice<R, bool>([](R& r) -> bool& { return r.drive.motor.drift_first_order; },
+                               {{"linear", false}, {"first_order", true}})},
+          number("motor.drift_time", "[s]: the linear drift's duration, or the time constant",
+                 [](R& r) -> double& { return r.drive.motor.drift_time; }),
           number("motor.j", "rotor inertia [kg m^2]",
                  [](R& r) -> double& { return r.drive.motor.j; }),
           number("motor.f", "viscous friction [N m s]",
@@ -295,6 +305,8 @@ class PmsmScenario final : public Simulation {
       const auto& e = est.update({s.t, s.theta, s.i_alpha, s.i_beta, s.u_alpha, s.u_beta});
       if (k % every_ == 0 || k == n) {
         stage2.tau_L = s.truth.tau_L;
+        truth[0] = s.truth.R;  // R and lambda_m at t_k (motor.R_drift, motor.lambda_m_drift)
+        truth[t1 - 1] = s.truth.lambda_m;
         columns::parameters_row(stage2, friction, truth, t1);
         const std::size_t v = columns::stage1_row(e, salient, value, 0);
         columns::parameters_row(e, friction, value, v);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -389,6 +390,115 @@ TEST(PmsmCli, motor_clarke_sets_the_torque_factor) {
         EXPECT_NEAR(rel_error(summary, n), 1.0 / 3.0, 1e-3) << n;
       }
     }
+  }
+}
+
+// The columns of a CSV by name.
+std::map<std::string, std::vector<double>> read_columns(const std::string& csv) {
+  std::istringstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  {
+    std::istringstream h(line);
+    std::string n;
+    while (std::getline(h, n, ',')) names.push_back(n);
+  }
+  std::map<std::string, std::vector<double>> cols;
+  while (std::getline(in, line)) {
+    std::istringstream f(line);
+    std::string v;
+    for (std::size_t i = 0; i < names.size() && std::getline(f, v, ','); ++i) {
+      cols[names[i]].push_back(std::strtod(v.c_str(), nullptr));
+    }
+  }
+  return cols;
+}
+
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define DREM_PMSM_TEST_SANITIZED 1
+#endif
+#endif
+#ifdef DREM_PMSM_TEST_SANITIZED
+constexpr bool kLongRecords = false;  // 60 s records take minutes under the sanitizers
+#else
+constexpr bool kLongRecords = true;
+#endif
+
+// R rising 20 % and lambda_m falling 3 % on the salient scenario, linearly and first-order (time
+// constant half the record), over 4 s and 60 s: with stage1.track_drift R and lambda_m within 1 %
+// of their current true values at every row from 0.4 s on, noise-free, and within 3 % with the
+// paper's noise (measured: R 6.0e-3, 8.1e-3, 4.2e-4, 8.1e-4 noise-free; 2.3e-2 and 2.5e-2 with
+// the noise; scripts/pmsm-drift). Without it R is 7.6 % off. With motor.R_ref the column
+// T_winding is the temperature that R gives.
+TEST(PmsmCli, track_drift_follows_R_and_lambda_m) {
+  struct Case {
+    const char* shape;
+    double duration;
+    int seed;
+    bool track;
+  };
+  std::vector<Case> cases = {{"linear", 4, 0, true},
+                             {"first_order", 4, 0, true},
+                             {"linear", 4, 1, true},
+                             {"linear", 4, 0, false}};
+  if (kLongRecords) {
+    cases.push_back({"linear", 60, 0, true});
+    cases.push_back({"first_order", 60, 0, true});
+  }
+  for (const Case& c : cases) {
+    TempDir dir;
+    const double time = std::string(c.shape) == "linear" ? c.duration : c.duration / 2;
+    std::vector<std::string> args = {
+        "simulate", "pmsm-salient",
+        "-o",       (dir / "out").string(),
+        "--set",    "motor.R_drift=0.2",
+        "--set",    "motor.lambda_m_drift=-0.03",
+        "--set",    std::string("motor.drift_shape=\"") + c.shape + "\"",
+        "--set",    "motor.drift_time=" + std::to_string(time),
+        "--set",    "duration=" + std::to_string(c.duration),
+        "--set",    "every=20"};
+    if (c.track) args.insert(args.end(), {"--set", "estimator.stage1.track_drift=true"});
+    if (c.seed > 0) {
+      args.insert(args.end(), {"--set", "noise.current=0.05", "--set", "noise.voltage=0.1"});
+    }
+    const auto r = run_drem(args, {.env = {{"DREM_PYTHON", "/nonexistent/python3"}}});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    auto cols = read_columns(read_file(dir / "out" / "estimates.csv"));
+    double worst = 0;
+    for (const char* n : {"R", "lambda_m"}) {
+      const auto& v = cols[n];
+      const auto& truth = cols[std::string(n) + "_true"];
+      ASSERT_EQ(v.size(), cols["t"].size());
+      for (std::size_t k = 0; k < v.size(); ++k) {
+        if (cols["t"][k] >= 0.4) worst = std::max(worst, std::abs(v[k] / truth[k] - 1));
+      }
+    }
+    const std::string what = std::string(c.shape) + " " + std::to_string(c.duration) + " s seed " +
+                             std::to_string(c.seed) + (c.track ? "" : " untracked");
+    if (!c.track) {
+      EXPECT_GT(worst, 0.05) << what;
+    } else {
+      EXPECT_LT(worst, c.seed > 0 ? 0.03 : 0.01) << what;
+    }
+  }
+}
+
+TEST(PmsmCli, motor_R_ref_adds_the_winding_temperature) {
+  const pmsm_test::Run& run = log_run();
+  TempDir dir;
+  const std::string log = dir.write("log.csv", motor_log(run));
+  const auto r = run_drem({"estimate", "pmsm", "--input", log, "--set", "motor.pole_pairs=4",
+                           "--set", "motor.R_ref=1.0", "--set", "motor.T_ref=25", "--output",
+                           (dir / "est.csv").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto cols = read_columns(read_file(dir / "est.csv"));
+  ASSERT_EQ(cols["T_winding"].size(), cols["R"].size());
+  // The motor's R is 1.2 Ohm: 0.2 / 3.93e-3 = 50.9 K above the 25 deg C of 1 Ohm.
+  EXPECT_NEAR(cols["T_winding"].back(), 25 + 0.2 / 3.93e-3, 0.1);
+  for (std::size_t k = 0; k < cols["R"].size(); k += 997) {
+    EXPECT_NEAR(cols["T_winding"][k], 25 + (cols["R"][k] / 1.0 - 1) / 3.93e-3, 1e-6);
   }
 }
 

@@ -53,6 +53,20 @@ struct Stage1Config {
   Hold angle_hold = Hold::first_order;  ///< the hold of C(theta)
   /// Start, scaling, extension, estimator; prior (R, L, lambda_m).
   DremSettings<S> drem;
+  /// Follow R and lambda_m that drift slowly (a winding warming up): the accumulated regression
+  /// forgets at drem.forgetting, or, left at 0, at a fifth of the slowest pole of the bank
+  /// (10 /s for the default 50 rad/s: a window five filter time constants long), and stage 2 is
+  /// given the torque with stage 1's current lambda_m-hat, so its parameters stay constant
+  /// (docs/pmsm.md measures the error against the drift's size, speed and shape).
+  bool track_drift = false;
+
+  /// The Kreisselmeier forgetting rate stage 1 runs with [1/s].
+  S forgetting_rate() const {
+    if (!track_drift || drem.forgetting > S(0)) return drem.forgetting;
+    S slowest = alphas.smallest();
+    if (post_filter > S(0) && post_filter < slowest) slowest = post_filter;
+    return slowest / S(5);
+  }
 
   /// Problems named by field ("alphas", "post_filter", ...; the back end's as DremSettings names
   /// them: "gamma", "prior", ...).
@@ -120,6 +134,12 @@ struct Config {
   bool salient = false;
   /// The log's alpha-beta convention: the torque's factor (above).
   Clarke clarke = Clarke::power;
+  /// The winding's resistance R_ref [Ohm] at the temperature T_ref [deg C]: given (> 0), the
+  /// estimator reports the winding temperature T_ref + (R-hat / R_ref - 1) / alpha_cu, copper's
+  /// alpha_cu = 3.93e-3 /K. 0: none.
+  S R_ref = S(0);
+  S T_ref = S(20);
+  static constexpr double alpha_copper = 3.93e-3;
   Stage1Config<S, MaxAlphas> stage1;
   /// Stage 2 (j, f, tau_L), [Pyrkin2023] eqs. 12-14: the mechanical model; prior in physical units.
   mechanical::Config<S, MaxBetas> stage2;
@@ -154,6 +174,8 @@ struct Config {
     p.append(stage2.validate(), "stage2");
     p.append(compensation.validate(), "compensation");
     p.check(clarke != Clarke::power && clarke != Clarke::amplitude, "clarke", "unknown transform");
+    p.check(!(std::isfinite(R_ref) && R_ref >= S(0)), "R_ref", "must be finite and >= 0 [Ohm]");
+    p.check(!std::isfinite(T_ref), "T_ref", "must be finite [deg C]");
     p.check(stage2_torque != Stage2Torque::per_unit_flux &&
                 stage2_torque != Stage2Torque::estimated_flux,
             "stage2_torque", "unknown torque signal");

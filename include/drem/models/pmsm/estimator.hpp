@@ -83,6 +83,8 @@ struct Estimate {
   S f_neg = S(0);     ///< [N m s] backward (f unless asymmetric)
   S f_c = S(0);       ///< Coulomb friction [N m] (0 for the viscous model)
   S tau_L = S(0);     ///< [N m]
+  /// Winding temperature [deg C] from R (Config::R_ref, T_ref; NaN without R_ref).
+  S T_winding = std::numeric_limits<S>::quiet_NaN();
   StageReport<S> stage1, stage2;
   SampleStatus status = SampleStatus::first;
   long rejected = 0;  ///< samples rejected so far
@@ -166,7 +168,11 @@ class Estimator {
   }
 
  private:
-  bool per_unit() const { return cfg_.stage2_torque == Stage2Torque::per_unit_flux; }
+  // The torque per unit flux, unless stage 1 tracks a drifting lambda_m (then stage 2 is given the
+  // torque with its current estimate, whose j, f, tau_L stay constant).
+  bool per_unit() const {
+    return cfg_.stage2_torque == Stage2Torque::per_unit_flux && !cfg_.stage1.track_drift;
+  }
   bool waits_for_stage1() const { return !per_unit() || cfg_.salient; }
 
   template <typename Fn>
@@ -253,6 +259,9 @@ class Estimator {
       est_.stage1.converged = d1.converged();
       est_.stage1.skipped = d1.skipped();
     });
+    if (cfg_.R_ref > S(0)) {
+      est_.T_winding = cfg_.T_ref + (est_.R / cfg_.R_ref - S(1)) / S(Config::alpha_copper);
+    }
     const auto& m = stage2_.estimate();
     const S scale = per_unit() ? est_.lambda_m : S(1);
     est_.j = scale * m.j;

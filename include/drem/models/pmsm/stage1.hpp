@@ -86,11 +86,13 @@ class Stage1 {
     for (int a = 0; a < k_; ++a) lag_[a] = Lag(cfg_.alphas[a], holds);
     const S pf = cfg_.post_filter;
     post_ = Post(pf, pf, Hold::first_order, rows(), Q + 1);
+    DremSettings<S> d = cfg_.drem;
+    d.forgetting = cfg_.forgetting_rate();  // track_drift
     if constexpr (Salient) {
-      const auto& p = cfg_.drem.prior;
-      drem_ = Stage(cfg_.drem.with_prior(Theta(p(0), p(1), p(1), p(2))));
+      const auto& p = d.prior;
+      drem_ = Stage(d.with_prior(Theta(p(0), p(1), p(1), p(2))));
     } else {
-      drem_ = Stage(cfg_.drem);
+      drem_ = Stage(d);
     }
     slowest_ = cfg_.alphas.smallest();
     if (pf > S(0) && pf < slowest_) slowest_ = pf;
