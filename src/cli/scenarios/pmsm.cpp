@@ -240,8 +240,12 @@ class PmsmScenario final : public Simulation {
   }
 
   std::vector<Figure> figures() const override {
-    Figure paper{.file = "pmsm_paper_figure.png",
-                 .title = "Speed and the norms of the estimation errors (the paper's figure)"};
+    Figure paper{
+        .file = "pmsm_paper_figure.png",
+        .title = est_.salient
+                     ? "Speed and the norms of the estimation errors (the paper's figure "
+                       "for a salient motor)"
+                     : "Speed and the norms of the estimation errors (the paper's figure)"};
     paper.panels.push_back(
         {.ylabel = "speed [rad/s]",
          .series = {{.column = "omega_ref", .label = "reference", .style = "truth"},
