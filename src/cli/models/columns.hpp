@@ -104,8 +104,9 @@ inline std::string stage1_not_determined(const std::array<bool, 4>& id) {
   if (missing.empty()) return {};
   return "the data do not determine " + missing +
          (id[1] ? std::string(": their regressors are collinear")
-                : std::string(": i_d never varied (Ld is seen only as Ld i_d + lambda_m, or not at "
-                              "all while i_d = 0; Ld is then reported equal to Lq)")) +
+                : std::string(": i_d did not vary enough (Ld is seen only as Ld i_d + lambda_m, "
+                              "or not at all while i_d = 0; its estimate is Lq where i_d is "
+                              "exactly 0 or constant, and meaningless otherwise)")) +
          " (columns NAME_identified; docs/pmsm.md)";
 }
 

@@ -121,11 +121,23 @@ TEST(PmsmSalientSurface, a_surface_motor_gives_equal_Ld_and_Lq) {
 
 // i_d held at zero (no injection) and at a constant: L_d is not determined and says so; L_q, R
 // and the torque (hence stage 2) are as good as the data allow.
-Record constant_i_d_run(double i_d) {
+Record constant_i_d_run(double i_d, bool noise = false) {
   MotorCase c = salient_motors()[1];
   auto d = pmsm_test::motor_drive(c, 20e3);
   d.foc.d_current_reference = [i_d](double) { return i_d; };
+  if (noise) d.noise = {0.05, 0.1, 1.0, 1};  // the paper's amplitudes, no voltage scale
   return pmsm_test::record(d, 1.0, c.load);
+}
+
+// With the paper's noise and i_d* = 0 the noise does not pass for an excitation of L_d: L_d is
+// still flagged (its estimate is then meaningless), the others determined.
+TEST(PmsmSalientIdentifiability, noise_does_not_make_Ld_determined) {
+  const Record run = constant_i_d_run(0.0, true);
+  const Outcome o = evaluate<double>(run);
+  print("i_d* = 0, the paper's noise", o);
+  EXPECT_FALSE(o.identified[1]);
+  EXPECT_TRUE(o.identified[0] && o.identified[2] && o.identified[3]);
+  EXPECT_LT(std::max({o.final[0], o.final[2], o.final[3]}), 0.03);
 }
 
 TEST(PmsmSalientIdentifiability, i_d_zero_leaves_Ld_undetermined) {
