@@ -195,11 +195,11 @@ class Estimator {
   S torque(const Two& i, const Two& c) const {
     const S np = S(cfg_.pole_pairs) * torque_factor<S>(cfg_.clarke);
     if (cfg_.salient) {
+      const auto& eta = std::get_if<Salient>(&stage1_)->theta();  // (R, L_d, L_q, lambda_m)
       const S i_q = -i(0) * c(1) + i(1) * c(0), i_d = i(0) * c(0) + i(1) * c(1);
-      const S dl = est_.L_d - est_.L_q;  // stage 1's estimates of the previous sample
-      if (!per_unit()) return np * (est_.lambda_m * i_q + dl * i_d * i_q);
-      const S r =
-          est_.lambda_m != S(0) && std::isfinite(dl / est_.lambda_m) ? dl / est_.lambda_m : S(0);
+      const S dl = eta(1) - eta(2);
+      if (!per_unit()) return np * (eta(3) * i_q + dl * i_d * i_q);
+      const S r = eta(3) != S(0) && std::isfinite(dl / eta(3)) ? dl / eta(3) : S(0);
       return np * i_q * (S(1) + r * i_d);
     }
     if (per_unit()) return np * (-i(0) * c(1) + i(1) * c(0));
