@@ -199,37 +199,48 @@ std::shared_ptr<ComparisonRecord> record_chirp(const dremlib::sim::PowerLawChirp
 
 namespace {
 
-// The pmsm model on its samples, truth (R, L, lambda_m, j, f, tau_L) per sample.
+// The pmsm model on its samples, truth (R, L, lambda_m, j, f, tau_L; salient R, Ld, Lq,
+// lambda_m, j, f, tau_L) per sample.
 std::shared_ptr<ComparisonRecord> pmsm_record(
     const dremlib::pmsm::Config<double>& cfg,
     const std::vector<dremlib::pmsm::Sample<double>>& samples, const std::vector<double>& truth,
     double load) {
   auto rec = std::make_shared<ComparisonRecord>();
   rec->title = "pmsm";
-  rec->parameters = {"R", "L", "lambda_m", "j", "f", "tau_L"};
-  rec->scales = {0, 0, 0, 0, 0, std::abs(load)};  // the true load may start at 0
+  rec->parameters = columns::stage1_parameters(cfg.salient);
+  const std::size_t n1 = rec->parameters.size(), np = n1 + 3;
+  for (const char* p : {"j", "f", "tau_L"}) rec->parameters.emplace_back(p);
+  rec->scales.assign(np, 0.0);
+  rec->scales[np - 1] = std::abs(load);  // the true load may start at 0
   const auto est_ptr = std::make_unique<dremlib::pmsm::Estimator<double>>(cfg);
   auto& est = *est_ptr;
   if (!est.valid()) throw std::logic_error("pmsm: invalid estimator configuration");
-  if (cfg.salient) {
-    throw ConfigError("motor.salient", "drem compare pmsm compares the surface model only");
-  }
   // The baselines run on the viscous stage 2's regression.
   const auto* viscous = est.stage2().as<dremlib::mechanical::Friction::viscous>();
   if (!viscous) {
     throw ConfigError("stage2.friction", "drem compare pmsm compares the viscous model only");
   }
+  // Stage 1's stacked regression of the newest sample (the salient model's ridge row included).
+  const auto add1 = [&est](StageRecord& s, double h) {
+    if (est.salient()) {
+      s.add(h, est.salient_stage1().psi(), est.salient_stage1().phi());
+    } else {
+      s.add(h, est.stage1().psi(), est.stage1().phi());
+    }
+  };
   StageRecord s1, s2;
   s1.name = "stage 1";
-  s1.n = 3;
-  s1.rows = static_cast<int>(est.stage1().phi().rows());
-  s1.generator = CompareGenerator::constant(3);
-  s1.params = {0, 1, 2};
+  s1.n = static_cast<int>(n1);
+  s1.rows = static_cast<int>(est.salient() ? est.salient_stage1().phi().rows()
+                                           : est.stage1().phi().rows());
+  s1.generator = CompareGenerator::constant(s1.n);
+  for (std::size_t i = 0; i < n1; ++i) s1.params.push_back(i);
   s2.name = "stage 2";
   s2.n = 3;
   s2.rows = static_cast<int>(viscous->phi().rows());
   s2.generator = CompareGenerator::constant(3);
-  s2.params = {3, 4, 5};
+  s2.params = {n1, n1 + 1, n1 + 2};
+  std::vector<double> value(np);
   for (std::size_t k = 0; k < samples.size(); ++k) {
     const auto& in = samples[k];
     const auto& e = est.update(in);
@@ -238,12 +249,16 @@ std::shared_ptr<ComparisonRecord> pmsm_record(
                       "): " + dremlib::to_string(e.status));
     }
     const double h = k == 0 ? 0.0 : in.t - samples[k - 1].t;
-    s1.add(h, est.stage1().psi(), est.stage1().phi());
+    add1(s1, h);
     s2.add(h, viscous->psi(), viscous->phi());
     rec->t.push_back(in.t);
-    rec->truth.insert(rec->truth.end(), truth.begin() + static_cast<long>(6 * k),
-                      truth.begin() + static_cast<long>(6 * k + 6));
-    rec->drem.insert(rec->drem.end(), {e.R, e.L, e.lambda_m, e.j, e.f, e.tau_L});
+    rec->truth.insert(rec->truth.end(), truth.begin() + static_cast<long>(np * k),
+                      truth.begin() + static_cast<long>(np * (k + 1)));
+    const std::size_t i = columns::stage1_row(e, cfg.salient, value, 0);
+    value[i] = e.j;
+    value[i + 1] = e.f;
+    value[i + 2] = e.tau_L;
+    rec->drem.insert(rec->drem.end(), value.begin(), value.end());
   }
   rec->stages.push_back(std::move(s1));
   rec->stages.push_back(std::move(s2));
@@ -253,13 +268,12 @@ std::shared_ptr<ComparisonRecord> pmsm_record(
   });
   // Stage 2 estimates (j, f, tau_L) / lambda_m with the per-unit torque: scaled by the same
   // method's own lambda_m from stage 1, as the model does with its own.
-  const bool per_unit = cfg.stage2_torque == dremlib::pmsm::Stage2Torque::per_unit_flux;
-  rec->values = [per_unit](std::size_t, std::span<const double* const> theta, double* out) {
-    const double scale = per_unit ? theta[0][2] : 1.0;
-    for (int i = 0; i < 3; ++i) {
-      out[i] = theta[0][i];
-      out[3 + i] = scale * theta[1][i];
-    }
+  const bool per_unit =
+      cfg.stage2_torque == dremlib::pmsm::Stage2Torque::per_unit_flux && !cfg.stage1.track_drift;
+  rec->values = [per_unit, n1](std::size_t, std::span<const double* const> theta, double* out) {
+    const double scale = per_unit ? theta[0][n1 - 1] : 1.0;
+    for (std::size_t i = 0; i < n1; ++i) out[i] = theta[0][i];
+    for (std::size_t i = 0; i < 3; ++i) out[n1 + i] = scale * theta[1][i];
   };
   return rec;
 }
@@ -282,11 +296,17 @@ std::shared_ptr<ComparisonRecord> record_pmsm(const dremlib::sim::DriveConfig& d
   std::vector<dremlib::pmsm::Sample<double>> samples;
   std::vector<double> truth;
   samples.reserve(static_cast<std::size_t>(n + 1));
-  truth.reserve(static_cast<std::size_t>(6 * (n + 1)));
+  truth.reserve(static_cast<std::size_t>(7 * (n + 1)));
   for (long k = 0; k <= n; ++k) {
     const auto s = sim.step();
     samples.push_back({s.t, s.theta, s.i_alpha, s.i_beta, s.u_alpha, s.u_beta});
-    truth.insert(truth.end(), {s.truth.R, m.L, s.truth.lambda_m, m.j, m.f, s.truth.tau_L});
+    truth.push_back(s.truth.R);
+    if (cfg.salient) {
+      truth.insert(truth.end(), {m.ld(), m.lq()});
+    } else {
+      truth.push_back(m.L);
+    }
+    truth.insert(truth.end(), {s.truth.lambda_m, m.j, m.f, s.truth.tau_L});
   }
   auto rec = pmsm_record(cfg, samples, truth, load);
   rec->noisy = nz.current > 0 || nz.voltage > 0 || nz.voltage_scale != 1.0;

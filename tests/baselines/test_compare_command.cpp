@@ -135,6 +135,15 @@ TEST(CompareCommand, pmsm_writes_both_stages_parameters) {
                         {"R", "L", "lambda_m", "j", "f", "tau_L"});
 }
 
+// The salient scenario: stage 1's four unknowns (its ridge row in every method's regression).
+TEST(CompareCommand, pmsm_salient_writes_Ld_and_Lq) {
+  const Rows rows = expect_complete_table({"pmsm-salient", "--set", "duration=0.8"},
+                                          {"R", "Ld", "Lq", "lambda_m", "j", "f", "tau_L"});
+  for (const auto& f : rows) {
+    if (f[0] == "drem") EXPECT_LT(std::stod(f[2]), 1e-3) << f[1];  // measured: 2.0e-4 at most
+  }
+}
+
 // The axis scenario: the mechanical model's record (as `drem compare mechanical --input` builds
 // it) with the inverse-model least squares; with an encoder and torque noise the baselines are
 // tuned on the exact twin.
