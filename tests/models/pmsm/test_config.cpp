@@ -146,4 +146,28 @@ TEST(PmsmConfig, reset_returns_to_the_state_after_construction) {
   EXPECT_EQ(a.estimate().stage1.converged, b.estimate().stage1.converged);
 }
 
+// The salient, drift, compensation and temperature settings: each problem named by its field.
+TEST(PmsmConfig, drift_compensation_and_temperature_problems_are_named) {
+  Config<double> c;
+  c.pole_pairs = 4;
+  c.salient = true;
+  c.stage1.track_drift = true;
+  EXPECT_TRUE(c.validate().ok());
+  c.stage1.drem.extension = dremlib::Extension::normal_equations;
+  EXPECT_TRUE(has(c.validate(), "stage1.track_drift"));
+  c.stage1.drem.extension = dremlib::Extension::kreisselmeier;
+  c.compensation.delay_periods = 9;
+  EXPECT_TRUE(has(c.validate(), "compensation.delay_periods"));
+  c.compensation.delay_periods = 1;
+  c.compensation.dead_time = 1e-6;  // without vdc
+  EXPECT_TRUE(has(c.validate(), "compensation.dead_time"));
+  c.compensation.vdc = 48;
+  EXPECT_TRUE(c.validate().ok());
+  c.R_ref = -1;
+  c.T_ref = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_TRUE(has(c.validate(), "R_ref"));
+  EXPECT_TRUE(has(c.validate(), "T_ref"));
+  EXPECT_EQ(c.validate().size(), 2u);
+}
+
 }  // namespace

@@ -79,6 +79,8 @@ struct Stage1Config {
     p.check(!hold_ok(current_hold), "current_hold", "unknown hold");
     p.check(!hold_ok(angle_hold), "angle_hold", "unknown hold");
     p.append(drem.validate());
+    p.check(track_drift && drem.extension != Extension::kreisselmeier, "track_drift",
+            "needs the accumulated extension (extension = \"kreisselmeier\"), which forgets");
     return p;
   }
 };
