@@ -98,6 +98,22 @@ def test_salient_equals_cli_and_identifies_Ld_and_Lq(tmp_path, drem_exe):
     assert drem.pmsm.Estimator(pole_pairs=NP, salient=True).columns == tuple(res.columns)
 
 
+def test_temperature_column_and_drift_tracking_options():
+    t, theta, i, u = salient_record(n=12000)
+    res = drem.pmsm.estimate(t, theta, i, u, pole_pairs=NP, salient=True, motor_R_ref=1.6,
+                             motor_T_ref=25.0, stage1_track_drift=True)
+    cols = list(res.columns)
+    assert cols.index("T_winding") == cols.index("tau_L") + 1
+    assert cols.index("T_winding") + 1 == cols.index("stage1_w")
+    # The record's R is 2.0 Ohm: 0.4 / 1.6 / 3.93e-3 = 63.6 K above 25 deg C.
+    np.testing.assert_allclose(res.T_winding[-1], 25.0 + (res.R[-1] / 1.6 - 1) / 3.93e-3,
+                               rtol=1e-12)
+    assert abs(res.T_winding[-1] - (25.0 + 0.25 / 3.93e-3)) < 0.5
+    with pytest.raises(ValueError, match="stage1.track_drift"):
+        drem.pmsm.Estimator(pole_pairs=NP, stage1_track_drift=True,
+                            stage1_extension="normal_equations")
+
+
 @pytest.mark.parametrize("kwargs, match", [
     ({"stage1_gama": 1.0}, "unknown keyword argument 'stage1_gama'"),
     ({"gamma": 1.0}, "unknown keyword argument 'gamma'"),
