@@ -382,9 +382,14 @@ std::unique_ptr<Simulation> make_pmsm_scenario(ConfigReader& r) {
   d.load_torque = [load, load_time](double t) { return t >= load_time ? load : 0.0; };
   const auto problems = d.validate();
   if (!problems.empty()) {
+    // Named by the first problem's field where it is a key of the scenario's (drive.delay_periods,
+    // motor.drift_time), else by the motor's table.
     std::string text;
     for (const auto& p : problems) text += (text.empty() ? "" : "; ") + p;
-    r.fail("motor", text);
+    const std::string field = problems.front().substr(0, problems.front().find(' '));
+    const bool is_key = field.starts_with("drive.") || field.starts_with("motor.R") ||
+                        field.starts_with("motor.lambda_m") || field.starts_with("motor.drift");
+    r.fail(is_key ? field : std::string("motor"), text);
   }
   const auto est = pmsm_keys::read(r, "estimator.", m.pole_pairs);
   return std::make_unique<PmsmScenario>(std::move(d), est, duration, long(every), load);
