@@ -30,6 +30,8 @@
 #include <concepts>
 #include <optional>
 
+#include <Eigen/Cholesky>
+
 #include "drem/assert.hpp"
 #include "drem/common.hpp"
 #include "drem/estimator/extension.hpp"
@@ -118,6 +120,32 @@ struct DremSettings {
     return c;
   }
 };
+
+/// The equilibrated inverse of a stage's square regression M (in double): D = diag(M_ii^-1/2)
+/// (0 where M_ii = 0) and (D M D)^-1, whose diagonal is each regressor's variance inflation:
+/// 1 for orthogonal regressors, 1 / (1 - R_i^2) in general, R_i the multiple correlation of
+/// regressor i with the others. The models' identified() flags are built on it.
+template <int Q>
+struct Inflation {
+  Vector<double, Q> d;
+  Matrix<double, Q, Q> inverse;  ///< (D M D)^-1
+  /// Regressor i carries data (M_ii > 0) and is not collinear with the others (its inflation
+  /// finite, positive and below `max`).
+  bool below(int i, double max) const {
+    const double vif = inverse(i, i);
+    return d(i) > 0.0 && std::isfinite(vif) && vif > 0.0 && vif < max;
+  }
+};
+
+template <Real S, int Q>
+Inflation<Q> inflation(const Matrix<S, Q, Q>& m) {
+  const Matrix<double, Q, Q> c = m.template cast<double>();
+  Inflation<Q> out;
+  for (int i = 0; i < Q; ++i) out.d(i) = c(i, i) > 0.0 ? 1.0 / std::sqrt(c(i, i)) : 0.0;
+  const Matrix<double, Q, Q> e = out.d.asDiagonal() * c * out.d.asDiagonal();
+  out.inverse = Eigen::LDLT<Matrix<double, Q, Q>>(e).solve(Matrix<double, Q, Q>::Identity());
+  return out;
+}
 
 /// The interface of a stage to its model: the stacked regression phi theta = y of the first
 /// sample (first) and of each later one with the step h from the one before (step, false when the

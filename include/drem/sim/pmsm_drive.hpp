@@ -53,7 +53,9 @@
 #include <utility>
 #include <vector>
 
+#include "drem/models/pmsm/dead_time.hpp"
 #include "drem/sim/adaptive_integrator.hpp"
+#include "drem/sim/clarke_park.hpp"
 #include "drem/sim/foc.hpp"
 #include "drem/sim/noise.hpp"
 #include "drem/sim/pmsm_plant.hpp"
@@ -392,8 +394,9 @@ class PmsmDrive {
   void current_sensors(double& i_alpha, double& i_beta) const {
     const DriveImperfections& dv = cfg_.drive;
     const double g = 1.0 + dv.current_gain_error;
-    double a = g * (i_alpha + dv.current_offset);
-    double b = g * (-0.5 * i_alpha + 0.5 * std::numbers::sqrt3 * i_beta);
+    const Abc phase = inverse_clarke({i_alpha, i_beta});
+    double a = g * (phase.a + dv.current_offset);
+    double b = g * phase.b;
     if (dv.adc_bits > 0) {
       const double lsb = 2.0 * dv.adc_range / std::ldexp(1.0, dv.adc_bits);
       const auto quantise = [&](double x) {
@@ -402,8 +405,9 @@ class PmsmDrive {
       a = quantise(a);
       b = quantise(b);
     }
-    i_alpha = a;
-    i_beta = (a + 2.0 * b) / std::numbers::sqrt3;
+    const AlphaBeta ab = clarke({a, b, -a - b});
+    i_alpha = ab.alpha;
+    i_beta = ab.beta;
   }
 
   double encoder(double theta) const {
@@ -430,16 +434,14 @@ class PmsmDrive {
     u_beta = u[1];
   }
 
-  // The dead time's voltage error from the phase currents' signs at t_k.
+  // The dead time's voltage error from the phase currents' signs at t_k (the estimator's
+  // compensation models it alike).
   void dead_time(double i_alpha, double i_beta, double& u_alpha, double& u_beta) const {
     const DriveImperfections& dv = cfg_.drive;
-    const double dv_x = dv.vdc * dv.dead_time * cfg_.control_rate;
-    const double ia = i_alpha, ib = -0.5 * i_alpha + 0.5 * std::numbers::sqrt3 * i_beta;
-    const double ic = -ia - ib;
-    const auto err = [dv_x](double i) { return i > 0.0 ? -dv_x : i < 0.0 ? dv_x : 0.0; };
-    const double ea = err(ia), eb = err(ib), ec = err(ic);
-    u_alpha += (2.0 / 3.0) * (ea - 0.5 * eb - 0.5 * ec);
-    u_beta += (eb - ec) / std::numbers::sqrt3;
+    const auto e =
+        pmsm::dead_time_error(i_alpha, i_beta, dv.vdc * dv.dead_time * cfg_.control_rate);
+    u_alpha += e[0];
+    u_beta += e[1];
   }
 
   /// Karnopp's rule at zero speed, from the state x_: stuck (0) while |T - tau_L| <= f_s, else

@@ -205,18 +205,11 @@ class FrictionEstimator {
   Identified identified() const {
     Identified id{};
     if (!problems_.ok()) return id;
-    const auto& m = drem_.m();
-    Matrix<double, Q, Q> c = m.template cast<double>();
-    Vector<double, Q> d;
-    for (int i = 0; i < Q; ++i) d(i) = c(i, i) > 0.0 ? 1.0 / std::sqrt(c(i, i)) : 0.0;
-    c = d.asDiagonal() * c * d.asDiagonal();
-    const Eigen::LDLT<Matrix<double, Q, Q>> ldlt(c);
-    const Matrix<double, Q, Q> inv = ldlt.solve(Matrix<double, Q, Q>::Identity());
+    const auto vif = inflation(drem_.m());
     const bool moved = seen_pos_ || seen_neg_ || F == Friction::viscous;
     const bool both = seen_pos_ && seen_neg_;
     for (int i = 0; i < Q; ++i) {
-      const double vif = inv(i, i);
-      bool ok = d(i) > 0.0 && std::isfinite(vif) && vif > 0.0 && vif < max_inflation && moved;
+      bool ok = vif.below(i, max_inflation) && moved;
       if constexpr (F != Friction::viscous) {
         if (i == Q - 2 || i == Q - 1) ok = ok && both;  // f_c, tau_L
       }

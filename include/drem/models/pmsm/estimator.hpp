@@ -40,6 +40,7 @@
 #include "drem/models/mechanical/estimator.hpp"
 #include "drem/models/mechanical/sample_status.hpp"
 #include "drem/models/pmsm/config.hpp"
+#include "drem/models/pmsm/dead_time.hpp"
 #include "drem/models/pmsm/stage1.hpp"
 #include "drem/signal/step_clock.hpp"
 
@@ -114,6 +115,7 @@ class Estimator {
     } else {
       stage1_.template emplace<Surface>(cfg_.stage1);
     }
+    start_after1_ = on_stage1([](const auto& st) { return st.start_after(); });
     typename Mechanical::Config m = cfg_.stage2;
     if (per_unit()) {
       const S lm0 = cfg_.stage1.drem.prior(2);
@@ -186,10 +188,7 @@ class Estimator {
     return fn(*std::get_if<Surface>(&stage1_));
   }
 
-  S start_after1() const {
-    return on_stage1([](const auto& st) { return st.start_after(); });
-  }
-  S mu1(Time t) const { return t - t_first_ >= Time(start_after1()) ? cfg_.stage1.drem.mu : S(0); }
+  S mu1(Time t) const { return t - t_first_ >= Time(start_after1_) ? cfg_.stage1.drem.mu : S(0); }
 
   // Stage 2's torque signal at this sample (i^T J x = -i_alpha x_beta + i_beta x_alpha).
   S torque(const Two& i, const Two& c) const {
@@ -222,12 +221,9 @@ class Estimator {
       ++commands_;
     }
     if (comp.dead_time_on() && h > S(0)) {
-      const S dv = comp.vdc * comp.dead_time / h;
-      const S ia = i(0), ib = S(-0.5) * i(0) + S(0.8660254037844386) * i(1), ic = -ia - ib;
-      const auto err = [dv](S x) { return x > S(0) ? -dv : x < S(0) ? dv : S(0); };
-      const S ea = err(ia), eb = err(ib), ec = err(ic);
-      out(0) += S(2) / S(3) * (ea - S(0.5) * eb - S(0.5) * ec);
-      out(1) += (eb - ec) / S(1.7320508075688772);
+      const auto e = dead_time_error(i(0), i(1), comp.vdc * comp.dead_time / h);
+      out(0) += e[0];
+      out(1) += e[1];
     }
     return out;
   }
@@ -283,6 +279,7 @@ class Estimator {
   Mechanical stage2_;
   Estimate est_;
   StepClock<S, Time> clock_;  // the steps of both stages (stage 2 takes them from here)
+  S start_after1_ = S(0);     // seconds after the first sample at which stage 1's data enter
   Time t_first_ = Time(0);
   Time t_prev_ = Time(0);
   Time stage1_converged_at_ = Time(0);

@@ -130,19 +130,14 @@ class Stage1 {
   /// |b| L_q-hat <= 1e-3 lambda_m-hat.
   std::array<bool, Q> identified() const {
     std::array<bool, Q> id{};
-    const Matrix<double, Q, Q> m = drem_.m().template cast<double>();
-    Vector<double, Q> d;
-    for (int i = 0; i < Q; ++i) d(i) = m(i, i) > 0.0 ? 1.0 / std::sqrt(m(i, i)) : 0.0;
-    const Matrix<double, Q, Q> c = d.asDiagonal() * m * d.asDiagonal();
-    const Eigen::LDLT<Matrix<double, Q, Q>> ldlt(c);
-    const Matrix<double, Q, Q> inv = ldlt.solve(Matrix<double, Q, Q>::Identity());
-    for (int i = 0; i < Q; ++i) {
-      const double vif = inv(i, i);
-      id[std::size_t(i)] = d(i) > 0.0 && std::isfinite(vif) && vif > 0.0 && vif < max_inflation;
-    }
+    const auto& m = drem_.m();
+    const auto vif = inflation(m);
+    for (int i = 0; i < Q; ++i) id[std::size_t(i)] = vif.below(i, max_inflation);
     if constexpr (Salient) {
-      const double own_d = m(1, 1) / inv(1, 1);
-      if (!(own_d >= min_d_excitation * m(2, 2))) {
+      const auto& d = vif.d;
+      const auto& inv = vif.inverse;
+      const double own_d = double(m(1, 1)) / inv(1, 1);
+      if (!(own_d >= min_d_excitation * double(m(2, 2)))) {
         id[1] = false;
         // The coefficient of lambda_m's column in L_d's given the others: -P_dl / P_dd with
         // P = M^-1 = D inv D.
