@@ -16,10 +16,15 @@
 // zeta are scaled by e^(-alpha h / 2), and the sample's rows sqrt(h) (Phi_i, Y_i) are folded in by
 // Givens rotations (the QR update of least squares). Mixing R theta = zeta (mixing.hpp) gives
 // Delta = det R and Z = adj(R) zeta = Delta theta(t_k).
+// What a row leaves after its rotations is its residual against the least-squares solution, so
+// the residual sum of squares min_theta sum_j h_j |Y_j - Phi_j theta(t_j)|^2 (forgotten alike)
+// is kept beside R and zeta at no cost: rss().
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <concepts>
+#include <type_traits>
 
 #include "drem/assert.hpp"
 #include "drem/common.hpp"
@@ -56,6 +61,8 @@ class SquareRootKreisselmeier {
   void reset() {
     r_.setZero();
     zeta_.setZero();
+    rss_ = S(0);
+    time_ = S(0);
   }
 
   /// Carries R theta = zeta along the generator by h and folds in the sample's stacked regression
@@ -82,7 +89,10 @@ class SquareRootKreisselmeier {
       const S c = std::exp(S(-0.5) * forgetting_ * h);
       r_ *= c;
       zeta_ *= c;
+      rss_ *= c * c;
+      time_ *= c * c;
     }
+    time_ += h;
     const S root_h = std::sqrt(h);
     for (Eigen::Index i = 0; i < phi.rows(); ++i) {
       row_ = root_h * phi.row(i).transpose();
@@ -90,18 +100,35 @@ class SquareRootKreisselmeier {
       for (int j = 0; j < u_; ++j) {
         if (row_(j) != S(0)) rotate(r_.row(j), zeta_(j), row_.transpose(), rhs, j);
       }
+      rss_ += rhs * rhs;
     }
   }
 
   /// R (upper triangular, u x u) and zeta of R theta(t_k) = zeta.
   const Square& r() const { return r_; }
   const Vec& zeta() const { return zeta_; }
+  /// The residual sum of squares of R theta = zeta's least-squares solution over every row so far
+  /// (each weighted by its h, forgotten at alpha).
+  S rss() const { return rss_; }
+  /// The time the equations span, sum_j h_j (forgotten at alpha).
+  S time() const { return time_; }
 
  private:
+  // sqrt(x^2 + y^2): directly where the squares can neither overflow nor underflow (|x|, |y| in
+  // [1e-150, 1e150] in double, [1e-18, 1e18] in float), std::hypot (several times the cost)
+  // outside.
+  static S norm2(S x, S y) {
+    constexpr S hi = std::is_same_v<S, float> ? S(1e18) : S(1e150);
+    constexpr S lo = std::is_same_v<S, float> ? S(1e-18) : S(1e-150);
+    const S m = std::max(std::abs(x), std::abs(y));
+    if (m < hi && m > lo) return std::sqrt(x * x + y * y);
+    return std::hypot(x, y);
+  }
+
   // The Givens rotation of rows (a, alpha) and (b, beta) that zeroes b(j), from column j on.
   template <typename RowA, typename RowB>
   void rotate(RowA&& a, S& alpha, RowB&& b, S& beta, int j) {
-    const S r = std::hypot(a(j), b(j));
+    const S r = norm2(a(j), b(j));
     if (r == S(0)) return;
     const S c = a(j) / r, s = b(j) / r;
     for (int k = j; k < u_; ++k) {
@@ -120,6 +147,7 @@ class SquareRootKreisselmeier {
   Square r_, f_, tmp_;
   Vec zeta_, row_;
   S f_h_ = S(-1);
+  S rss_ = S(0), time_ = S(0);
 };
 
 }  // namespace dremlib

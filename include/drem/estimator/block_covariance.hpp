@@ -1,0 +1,194 @@
+// drem/estimator/block_covariance.hpp: error bars for the least-squares estimate of an
+// accumulated regression whose residuals the filters correlate in time: the sandwich covariance
+// of least squares with the score's long-run variance ([NeweyWest1987]) estimated by
+// non-overlapping batch means.
+//
+// The extension accumulates M = int Phi^T Phi, N = int Phi^T Y (forgotten at rate a, carried
+// along the generator theta' = G theta when there is one), and the least-squares estimate is
+// theta = M^-1 N. With Y = Phi theta + e, e a zero-mean disturbance correlated over a time tau_c
+// (the residuals of filtered signals are: the slowest filter's time constant), the score
+// s = int Phi^T e has a variance B and Cov(theta) = M^-1 B M^-1. Where the regressors vary slowly
+// against tau_c, B = kappa M with kappa = S_e(0), the residual's two-sided spectral density at
+// zero frequency [unit^2 s]; white noise of variance sigma^2 sampled every h has kappa =
+// sigma^2 h. A naive sigma^2 h M^-1 with sigma^2 the residuals' variance misses every
+// correlation the filters put into them (an order of magnitude at drive rates).
+//
+// B by batch means: the record is cut into blocks of length T (of the order of tau_c), each
+// block's equations accumulated on their own in square-root form, R_b theta = zeta_b
+// (regression/square_root_kreisselmeier.hpp; differences of the whole record's sums would lose
+// the poorly determined directions to cancellation). A block's score at the estimate theta_e at
+// its end, g_b = R_b^T (zeta_b - R_b theta_e) = dN_b - dM_b theta_e, has E[g_b g_b^T] = B_b, the
+// block's share of B. The sums are carried to each block's end along the generator (F^T . F,
+// F = exp(-G T)) and forgotten by e^(-2 a T) (the squares of the extension's weights). Over the
+// blocks during which the estimate was certified (the finite-time estimator converged),
+// B_c = sum g_b g_b^T estimates their share of B; the rest of the record (before certification,
+// and the open block), of information K_r, enters as kappa K_r with
+//     kappa = mean over the excited unknowns i of (B_c)_ii / (K_c)_ii,
+// K_c the certified blocks' information. So B = B_c + kappa K_r and Cov(theta) = M^-1 B M^-1.
+// A scalar kappa M^-1 alone misses the spread by up to 3.7 times (docs/timevarying.md) where the
+// unknowns are nearly collinear (a polynomial generator's states) and the residuals high-passed
+// (Y = p/(p + l) y): B is then not proportional to M in the poorly determined directions.
+// The figure describes spread, not bias: an error in a regressor (errors in variables), a wrong
+// model or a miscalibrated sensor shift the estimate by what no residual shows.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "drem/assert.hpp"
+#include "drem/common.hpp"
+#include "drem/regression/square_root_kreisselmeier.hpp"
+
+namespace dremlib {
+
+/// The generator of constant parameters (G = 0) in the form the extension uses.
+template <Real S>
+struct ConstantGenerator {
+  template <typename Square>
+  void transition(S, Square&) const {}
+  bool is_constant() const { return true; }
+};
+
+template <Real S, int Q, int MaxQ = Q>
+class BlockCovariance {
+ public:
+  using Square = Matrix<S, Q, Q, MaxQ, MaxQ>;
+  using Vec = Vector<S, Q, MaxQ>;
+  static constexpr int max_lags = 8;
+
+  BlockCovariance() = default;
+  /// u unknowns, blocks of `block_time` [s] (> 0), the extension's forgetting rate a >= 0.
+  /// `lags` earlier blocks' scores enter with Bartlett weights 1 - j / (lags + 1) (0 <= lags <=
+  /// max_lags).
+  BlockCovariance(int u, S block_time, S forgetting, int lags = 0)
+      : u_(u),
+        lags_(lags),
+        block_time_(block_time),
+        forgetting_(forgetting),
+        block_(u, forgetting) {
+    DREM_ASSERT(u >= 0 && block_time > S(0) && forgetting >= S(0));
+    DREM_ASSERT(lags >= 0 && lags <= max_lags);
+    for (auto& g : past_) g.setZero(u);
+    b_.setZero(u, u);
+    k_post_.setZero(u, u);
+    k_rest_.setZero(u, u);
+    f_.setIdentity(u, u);
+    tmp_.setZero(u, u);
+    g_.setZero(u);
+    reset();
+  }
+
+  void reset() {
+    block_.reset();
+    b_.setZero();
+    k_post_.setZero();
+    k_rest_.setZero();
+    elapsed_ = S(0);
+    blocks_ = 0;
+    start_certified_ = false;
+    valid_past_ = 0;
+  }
+
+  /// Folds the sample's stacked regression into the open block (the extension's step, the same
+  /// generator, rows and h); true when the block is complete with it (close() is then due).
+  template <typename Gen, typename DP, typename DY>
+  bool step(const Gen& gen, const Eigen::MatrixBase<DP>& phi, const Eigen::MatrixBase<DY>& y, S h) {
+    block_.step(gen, phi, y, h);
+    elapsed_ += h;
+    return elapsed_ >= block_time_;
+  }
+
+  /// Closes the open block at the estimate theta of this sample (the least-squares solution);
+  /// `certified`: whether that estimate is certified now. The block's score counts only when it
+  /// was certified over the whole block; its information enters the rest otherwise.
+  template <typename Gen, typename DT>
+  void close(const Gen& gen, const Eigen::MatrixBase<DT>& theta, bool certified) {
+    const S d = forgetting_ > S(0) ? std::exp(-forgetting_ * elapsed_) : S(1);
+    const S d2 = d * d;
+    if (!gen.is_constant()) {  // the sums so far carried to the block's end
+      gen.transition(-elapsed_, f_);
+      carry(b_);
+      carry(k_post_);
+      carry(k_rest_);
+      for (int j = 0; j < valid_past_; ++j) {
+        g_.noalias() = f_.transpose() * past_[j];
+        past_[j] = g_;
+      }
+    }
+    const auto& r = block_.r();
+    g_ = block_.zeta();
+    g_.noalias() -= r * theta;
+    const Vec score = r.transpose() * g_;  // dN - dM theta, without forming dM
+    tmp_.noalias() = r.transpose() * r;    // dM
+    b_ *= d2;
+    k_post_ *= d2;
+    k_rest_ *= d2;
+    for (int j = 0; j < valid_past_; ++j) past_[j] *= d;
+    if (certified && start_certified_ && score.allFinite() && tmp_.allFinite()) {
+      b_.noalias() += score * score.transpose();
+      for (int j = 0; j < std::min(valid_past_, lags_); ++j) {
+        const S w = S(1) - S(j + 1) / S(lags_ + 1);
+        b_.noalias() += w * (score * past_[j].transpose() + past_[j] * score.transpose());
+      }
+      k_post_ += tmp_;
+      ++blocks_;
+      for (int j = std::min(valid_past_, max_lags - 1); j > 0; --j) past_[j] = past_[j - 1];
+      past_[0] = score;
+      valid_past_ = std::min(valid_past_ + 1, max_lags);
+    } else {
+      if (tmp_.allFinite()) k_rest_ += tmp_;
+      valid_past_ = 0;
+    }
+    block_.reset();
+    start_certified_ = certified;
+    elapsed_ = S(0);
+  }
+
+  /// Blocks whose score entered the estimate.
+  int blocks() const { return blocks_; }
+  /// kappa [unit of Y^2 s]: NaN before `min_blocks` certified blocks.
+  S kappa(int min_blocks = 2) const {
+    if (blocks_ < min_blocks) return std::numeric_limits<S>::quiet_NaN();
+    S sum = S(0);
+    int count = 0;
+    for (int i = 0; i < u_; ++i) {
+      if (k_post_(i, i) > S(0)) {
+        sum += b_(i, i) / k_post_(i, i);
+        ++count;
+      }
+    }
+    return count > 0 ? sum / S(count) : std::numeric_limits<S>::quiet_NaN();
+  }
+  /// The score's variance B = B_c + kappa K_r of the whole record into `out` (K_r: the
+  /// information of the blocks not certified throughout and of the open block, with squared
+  /// weights); false (and `out` untouched) before `min_blocks` certified blocks.
+  template <typename DO>
+  bool score_variance(Eigen::MatrixBase<DO>& out, int min_blocks = 2) const {
+    const S k = kappa(min_blocks);
+    if (!std::isfinite(k)) return false;
+    out = b_ + k * k_rest_;
+    out.noalias() += k * block_.r().transpose() * block_.r();
+    return true;
+  }
+  S block_time() const { return block_time_; }
+
+ private:
+  void carry(Square& a) {
+    tmp_.noalias() = a * f_;
+    a.noalias() = f_.transpose() * tmp_;
+  }
+
+  int u_ = 0, lags_ = 0;
+  S block_time_ = S(1), forgetting_ = S(0);
+  Vec past_[max_lags];  // the last certified blocks' scores, newest first
+  int valid_past_ = 0;
+  SquareRootKreisselmeier<S, Q, MaxQ> block_;  // the open block's equations
+  Square b_, k_post_, k_rest_, f_, tmp_;
+  Vec g_;
+  S elapsed_ = S(0);
+  int blocks_ = 0;
+  bool start_certified_ = false;
+};
+
+}  // namespace dremlib
