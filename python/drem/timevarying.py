@@ -29,7 +29,8 @@ t; or one array of shape (len(names), N), rows in the order of ``Estimator(cfg).
 signals are the output column and every column the regressors name (t is given separately).
 
 Output columns: t, then for each parameter NAME, NAME_d1, ..., NAME_d(dim-1) (the parameter and
-the derivatives its generator carries), then w, delta, converged (bool).
+the derivatives its generator carries), then w, delta, converged, refined (bool), then NAME_sd
+for each of those and noise_sd (docs/outputs.md).
 """
 
 from __future__ import annotations
@@ -153,7 +154,8 @@ class Estimator:
         self.options = cfg if isinstance(cfg, dict) else {"config": cfg}
         #: The signals it needs besides t, in order: the output, then the regressors' columns.
         self.inputs: tuple[str, ...] = tuple(self._impl.inputs)
-        #: Output columns: t, NAME, NAME_d1, ..., w, delta, converged.
+        #: Output columns: t, NAME, NAME_d1, ..., w, delta, converged, refined, NAME_sd, ...,
+        #: noise_sd.
         self.columns: tuple[str, ...] = tuple(self._impl.columns)
         self.Estimate = namedtuple("Estimate", self.columns)
 

@@ -9,7 +9,8 @@
 //                                         tables; [[parameter]] a list of dicts)
 //     .inputs -> tuple                    the signals it needs: the output, then every column
 //                                         the regressors name (t itself is not one)
-//     .columns -> tuple                   t, NAME, NAME_d1, ..., w, delta, converged
+//     .columns -> tuple                   t, NAME, NAME_d1, ..., w, delta, converged, refined,
+//                                         NAME_sd, ..., noise_sd
 //     .update(t, signals: dict) -> tuple  one sample; ValueError if rejected (state unchanged)
 //     .run(t, signals: dict of arrays, every) -> dict   whole arrays, GIL released
 //     .reset()
@@ -86,8 +87,8 @@ class Stream {
     py::tuple row(outputs_.size() + 1);
     row[0] = py::float_(t);
     for (std::size_t j = 0; j < outputs_.size(); ++j) {
-      row[j + 1] = j + 1 == outputs_.size() ? py::object(py::bool_(out_[j] != 0))
-                                            : py::object(py::float_(out_[j]));
+      row[j + 1] =
+          is_flag(j) ? py::object(py::bool_(out_[j] != 0)) : py::object(py::float_(out_[j]));
     }
     return row;
   }
@@ -135,18 +136,24 @@ class Stream {
       }
     }
     if (bad < n) throw py::value_error("row " + std::to_string(bad) + ": " + why);
-    py::array_t<bool> converged(static_cast<py::ssize_t>(rows));
-    {
-      auto c = converged.mutable_unchecked<1>();
-      for (std::size_t k = 0; k < rows; ++k) c(static_cast<py::ssize_t>(k)) = dst[ncol - 1][k] != 0;
-    }
     py::dict d;
     d["t"] = out[0];
     for (std::size_t j = 0; j < outputs_.size(); ++j) {
-      d[py::str(outputs_[j])] =
-          j + 1 == outputs_.size() ? py::object(converged) : py::object(out[j + 1]);
+      if (!is_flag(j)) {
+        d[py::str(outputs_[j])] = out[j + 1];
+        continue;
+      }
+      py::array_t<bool> flag(static_cast<py::ssize_t>(rows));
+      auto c = flag.mutable_unchecked<1>();
+      for (std::size_t k = 0; k < rows; ++k) c(static_cast<py::ssize_t>(k)) = dst[j + 1][k] != 0;
+      d[py::str(outputs_[j])] = flag;
     }
     return d;
+  }
+
+  // The 0/1 columns, bool in Python (docs/outputs.md's flags).
+  bool is_flag(std::size_t j) const {
+    return outputs_[j] == "converged" || outputs_[j] == "refined";
   }
 
  private:

@@ -81,7 +81,7 @@ def assert_columns_close(res, expected: dict, tol=1e-12):
     assert list(expected) == list(res.columns)
     for name in res.columns:
         np.testing.assert_allclose(np.asarray(res[name], dtype=float), expected[name], rtol=tol,
-                                   atol=tol, err_msg=name)
+                                   atol=tol, err_msg=name, equal_nan=True)
 
 
 def test_batch_and_streaming_equal_cli_output_to_1e_12(tmp_path, drem_exe, data):
@@ -92,7 +92,8 @@ def test_batch_and_streaming_equal_cli_output_to_1e_12(tmp_path, drem_exe, data)
             tmp_path / "out.csv", "--config", tmp_path / "tv.toml")
     cli = read_csv(tmp_path / "out.csv")
     res = drem.timevarying.estimate(t, {"y": y, "u": u}, tmp_path / "tv.toml")
-    assert res.columns == ("t", "a", "a_d1", "b", "b_d1", "b_d2", "w", "delta", "converged")
+    assert res.columns == ("t", "a", "a_d1", "b", "b_d1", "b_d2", "w", "delta", "converged",
+                           "refined", "a_sd", "a_d1_sd", "b_sd", "b_d1_sd", "b_d2_sd", "noise_sd")
     assert res.samples == t.size and res.converged.dtype == bool
     assert_columns_close(res, cli)
     # it estimates: max error over t in [5, 10] measured 1.94e-5 (a) and 9.3e-6 (b), at 200 Hz

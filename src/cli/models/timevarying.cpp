@@ -11,7 +11,8 @@
 // Input columns: t, the output, then every column the regressors name (in order of first use);
 // a regressor may also use t itself.
 // Output columns: t, then for each parameter NAME, NAME_d1, ..., NAME_d(dim-1) (the parameter
-// and the derivatives its generator carries), then w, delta, converged (1 or 0).
+// and the derivatives its generator carries), then w, delta, converged, refined (1 or 0), then
+// NAME_sd for each of those and noise_sd (docs/outputs.md).
 #include "models/timevarying.hpp"
 
 #include <muParser.h>
@@ -110,6 +111,18 @@ std::vector<Key<Settings>> estimator_rows() {
       {"estimator.forgetting", "number", "forgetting rate of the extension [1/s]",
        "estimator.forgetting", "",
        io::value<Settings, double>([](Settings& s) -> double& { return s.forgetting; })},
+      {"estimator.refine", "string",
+       "rls (once converged, the least squares of the kreisselmeier extension) or none (the "
+       "finite-time estimate throughout)",
+       "estimator.refine", "",
+       io::choice<Settings, dremlib::Refine>(
+           [](Settings& s) -> dremlib::Refine& { return s.refine; },
+           {{"rls", dremlib::Refine::rls}, {"none", dremlib::Refine::none}}, "must be")},
+      {"estimator.sd_block", "number",
+       "length of the error bars' batch-means blocks [s] (0: one time constant of the slowest "
+       "filter)",
+       "estimator.sd_block", "",
+       io::value<Settings, double>([](Settings& s) -> double& { return s.sd_block; })},
       {"estimator.initial_error", "boolean",
        "estimate the error of the first sample of the output (the paper's Remark 2)", "", "",
        io::value<Settings, bool>([](Settings& s) -> bool& { return s.initial_error; })},
@@ -325,7 +338,10 @@ class TimeVarying final : public Model {
         outputs_.push_back(names_[static_cast<std::size_t>(k)] + "_d" + std::to_string(j));
       }
     }
-    for (const char* c : {"w", "delta", "converged"}) outputs_.emplace_back(c);
+    for (const char* c : {"w", "delta", "converged", "refined"}) outputs_.emplace_back(c);
+    const std::size_t parameters = outputs_.size() - 4;
+    for (std::size_t i = 0; i < parameters; ++i) outputs_.push_back(outputs_[i] + "_sd");
+    outputs_.emplace_back("noise_sd");
   }
 
   std::vector<std::string> inputs() const override { return columns_; }
@@ -345,8 +361,10 @@ class TimeVarying final : public Model {
       }
       s.f[k] = f;
     }
-    const auto& e = est_->update(s);
-    if (!e.accepted) return "sample rejected by the estimator at t = " + format_number(t);
+    if (!est_->update(s).accepted) {
+      return "sample rejected by the estimator at t = " + format_number(t);
+    }
+    const auto& e = est_->error_bars();
     std::size_t o = 0;
     for (int k = 0; k < e.parameters; ++k) {
       for (int j = 0; j < e.dim[static_cast<std::size_t>(k)]; ++j) out[o++] = e.value(k, j);
@@ -354,6 +372,11 @@ class TimeVarying final : public Model {
     out[o++] = e.w;
     out[o++] = e.delta;
     out[o++] = e.converged ? 1.0 : 0.0;
+    out[o++] = e.refined ? 1.0 : 0.0;
+    for (int k = 0; k < e.parameters; ++k) {
+      for (int j = 0; j < e.dim[static_cast<std::size_t>(k)]; ++j) out[o++] = e.sd(k, j);
+    }
+    out[o++] = e.noise_sd;
     return std::nullopt;
   }
 
@@ -429,19 +452,21 @@ std::unique_ptr<Model> make_timevarying(ConfigReader& config) {
   }
   timevarying_cli::read_settings(config, cfg.estimator);
   config.check(cfg.validate());
-  // Output column names: unique, and none of t, w, delta, converged.
-  std::vector<std::string> out{"t", "w", "delta", "converged"};
+  // Output column names: unique (each with its _sd), and none of the other columns.
+  std::vector<std::string> out{"t", "w", "delta", "converged", "refined", "noise_sd"};
   for (std::size_t k = 0; k < n; ++k) {
     const int dim = cfg.parameter[k].dim();
     for (int j = 0; j < dim; ++j) {
       const std::string c = names[k] + (j ? "_d" + std::to_string(j) : std::string());
-      for (const auto& o : out) {
-        if (o == c) {
-          config.fail("parameter." + std::to_string(k) + ".name",
-                      "output column '" + c + "' would appear twice");
+      for (const std::string& column : {c, c + "_sd"}) {
+        for (const auto& o : out) {
+          if (o == column) {
+            config.fail("parameter." + std::to_string(k) + ".name",
+                        "output column '" + column + "' would appear twice");
+          }
         }
+        out.push_back(column);
       }
-      out.push_back(c);
     }
   }
   return std::make_unique<TimeVarying>(config, cfg, names, regressors, output, held);

@@ -66,6 +66,39 @@ inline Case exponential_a_linear_b() {
   return c;
 }
 
+/// A case with the library's default settings (every estimator key left out).
+inline Case with_defaults(Case c) {
+  c.model.estimator = tv::Settings<double>{};
+  return c;
+}
+
+/// The noisy records the error bars and the refinement are measured on (docs/timevarying.md):
+/// defaults, white noise of the given sd on y, the regressor y|y| formed from the noisy y.
+struct NamedCase {
+  const char* name;
+  Case c;
+};
+inline std::vector<NamedCase> noisy_records() {
+  auto noisy = [](Case c, double sd, double duration, double rate) {
+    c = with_defaults(c);
+    c.run.noise_std = sd;
+    c.run.duration = duration;
+    c.run.rate = rate;
+    return c;
+  };
+  std::vector<NamedCase> cases = {
+      {"nomoto 1 kHz, 1e-3", noisy(nomoto(), 1e-3, 10, 1000)},
+      {"nomoto 10 kHz, 1e-2", noisy(nomoto(), 1e-2, 10, 10000)},
+      {"quadratic a, 1 kHz, 1e-3, 20 s", noisy(quadratic_a_linear_b(), 1e-3, 20, 1000)},
+      {"sinusoidal a, 2 kHz, 1e-2, 20 s", noisy(sinusoidal_a_constant_b(), 1e-2, 20, 2000)},
+      {"exponential a, 1 kHz, 1e-3, 20 s", noisy(exponential_a_linear_b(), 1e-3, 20, 1000)},
+  };
+  auto c = noisy(nomoto(), 1e-3, 10, 1000);
+  c.model.estimator.set_lambdas({5, 10, 15, 20, 25});
+  cases.push_back({"nomoto 1 kHz, 1e-3, lambdas 5..25", c});
+  return cases;
+}
+
 /// The same configuration in another scalar type.
 template <typename S>
 tv::Config<S> convert(const tv::Config<double>& d) {
@@ -96,6 +129,10 @@ tv::Config<S> convert(const tv::Config<double>& d) {
   f.peak_decay = static_cast<S>(e.peak_decay);
   for (std::size_t i = 0; i < f.prior.size(); ++i) f.prior[i] = static_cast<S>(e.prior[i]);
   f.prior_count = e.prior_count;
+  f.refine = e.refine;
+  f.sd_lags = e.sd_lags;
+  f.sd_block = static_cast<S>(e.sd_block);
+  f.sd_block_time_constants = static_cast<S>(e.sd_block_time_constants);
   return c;
 }
 

@@ -92,9 +92,15 @@ void noise(int seeds) {
   settings.push_back({"defaults (lambdas 1..5)", tv::Settings<double>{}});
   {
     tv::Settings<double> s;
+    s.refine = tv::Refine::none;
+    settings.push_back({"defaults, refine none (the finite-time estimate)", s});
+  }
+  {
+    tv::Settings<double> s;
     s.set_lambdas({5, 10, 15, 20, 25});
     s.gamma = 0.5;
-    settings.push_back({"best: lambdas 5,10,15,20,25, gamma 0.5", s});
+    s.refine = tv::Refine::none;
+    settings.push_back({"refine none, lambdas 5,10,15,20,25, gamma 0.5", s});
   }
   {
     tv::Settings<double> s;
@@ -104,12 +110,14 @@ void noise(int seeds) {
   {
     tv::Settings<double> s;
     s.gamma = 0.5;
-    settings.push_back({"defaults, gamma 0.5", s});
+    s.refine = tv::Refine::none;
+    settings.push_back({"refine none, gamma 0.5", s});
   }
   {
     tv::Settings<double> s;
     s.gamma = 5;
-    settings.push_back({"defaults, gamma 5", s});
+    s.refine = tv::Refine::none;
+    settings.push_back({"refine none, gamma 5", s});
   }
   {
     tv::Settings<double> s;
@@ -119,6 +127,7 @@ void noise(int seeds) {
   {
     tv::Settings<double> s;
     s.extension = tv::Extension::none;
+    s.refine = tv::Refine::none;
     settings.push_back({"defaults without extension (instantaneous)", s});
   }
   {
@@ -129,13 +138,15 @@ void noise(int seeds) {
   {
     tv::Settings<double> s;
     s.normalization = tv::Normalization::peak;
-    settings.push_back({"defaults, peak normalisation, gamma 1", s});
+    s.refine = tv::Refine::none;
+    settings.push_back({"refine none, peak normalisation, gamma 1", s});
   }
   {
     tv::Settings<double> s;
     s.normalization = tv::Normalization::peak;
     s.gamma = 10;
-    settings.push_back({"defaults, peak normalisation, gamma 10", s});
+    s.refine = tv::Refine::none;
+    settings.push_back({"refine none, peak normalisation, gamma 10", s});
   }
   std::vector<double> sa(settings.size()), sb(settings.size()), worst(settings.size());
   for (int seed = 1; seed <= seeds; ++seed) {
@@ -192,6 +203,43 @@ void cramer_rao() {
   }
 }
 
+// The refinement against the finite-time estimate alone on the noisy records: RMS error of every
+// generator state over the last fifth of the record, over the seeds.
+void refinement(int seeds) {
+  std::printf(
+      "\nRefinement: RMS error of every state over the last fifth, %d seeds: refine rls, "
+      "none, their ratio\n",
+      seeds);
+  for (const auto& [name, c] : dremlib::test::noisy_records()) {
+    double sq[2] = {0, 0};
+    for (int seed = 1; seed <= seeds; ++seed) {
+      auto d = c;
+      d.run.seed = static_cast<unsigned>(seed);
+      for (int m = 0; m < 2; ++m) {
+        d.model.estimator.refine = m == 0 ? tv::Refine::rls : tv::Refine::none;
+        tv::Estimator<double> est(d.model);
+        dremlib::sim::NomotoSimulator simulator(d.run);
+        double acc = 0;
+        long n = 0;
+        for (long k = 0; k < simulator.samples(); ++k) {
+          const auto s = simulator.next();
+          const auto& e = est.update({s.t, s.y_measured, {d.run.plant.f(s.y_measured), s.u}});
+          if (s.t < 0.8 * d.run.duration) continue;
+          for (int p = 0; p < e.parameters; ++p) {
+            for (int j = 0; j < e.dim[static_cast<std::size_t>(p)]; ++j) {
+              acc += std::pow(e.value(p, j) - (p == 0 ? s.a : s.b)[static_cast<std::size_t>(j)], 2);
+            }
+          }
+          ++n;
+        }
+        sq[m] += acc / static_cast<double>(n) / seeds;
+      }
+    }
+    std::printf("  %-36s %.3e  %.3e  %.2f\n", name, std::sqrt(sq[0]), std::sqrt(sq[1]),
+                std::sqrt(sq[0] / sq[1]));
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -200,5 +248,6 @@ int main(int argc, char** argv) {
   default_cases();
   noise(seeds > 0 ? seeds : 20);
   cramer_rao();
+  refinement(seeds > 0 ? seeds : 20);
   return 0;
 }

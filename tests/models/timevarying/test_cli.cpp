@@ -104,7 +104,9 @@ TEST_F(CliTimeVarying, estimates_are_the_librarys_bit_for_bit_in_the_documented_
       run_drem({"estimate", "timevarying", "--config", cfg, "--input", in, "--output", out});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Table t = parse(read_file(out));
-  const std::vector<std::string> header{"t", "a", "a_d1", "b", "b_d1", "w", "delta", "converged"};
+  const std::vector<std::string> header{"t",       "a",     "a_d1",      "b",       "b_d1",
+                                        "w",       "delta", "converged", "refined", "a_sd",
+                                        "a_d1_sd", "b_sd",  "b_d1_sd",   "noise_sd"};
   EXPECT_EQ(t.header, header);
   ASSERT_EQ(t.rows.size(), data.size());
   tv::Estimator<double> est(c.model);  // Config::paper(): the same settings
@@ -120,6 +122,8 @@ TEST_F(CliTimeVarying, estimates_are_the_librarys_bit_for_bit_in_the_documented_
     ASSERT_EQ(row[5], e.w) << k;
     ASSERT_EQ(row[6], e.delta) << k;
     ASSERT_EQ(row[7], e.converged ? 1.0 : 0.0) << k;
+    ASSERT_EQ(row[8], 0.0) << k;  // the paper's settings do not refine
+    for (int i = 9; i < 13; ++i) ASSERT_TRUE(std::isnan(row[static_cast<std::size_t>(i)])) << k;
     if (s.t >= 3) worst = std::max({worst, std::abs(row[1] - s.a[0]), std::abs(row[3] - s.b[0])});
   }
   EXPECT_LT(worst, 3e-6);  // the library's 2.5e-6 (test_estimator.cpp)
@@ -141,8 +145,9 @@ degree = 1
   const auto r = run_drem({"estimate", "timevarying", "--config", cfg, "--input", in});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Table t = parse(r.out);
-  const std::vector<std::string> header{"t",    "a", "a_d1",  "a_d2",     "b",
-                                        "b_d1", "w", "delta", "converged"};
+  const std::vector<std::string> header{
+      "t",         "a",       "a_d1", "a_d2",    "b",       "b_d1", "w",       "delta",
+      "converged", "refined", "a_sd", "a_d1_sd", "a_d2_sd", "b_sd", "b_d1_sd", "noise_sd"};
   EXPECT_EQ(t.header, header);
   double worst = 0.0;
   for (std::size_t k = 0; k < data.size(); ++k) {

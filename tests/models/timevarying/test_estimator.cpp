@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "cases.hpp"
+#include "drem/baselines/kalman.hpp"
 
 namespace {
 
@@ -19,10 +20,7 @@ using dremlib::test::Errors;
 using dremlib::test::run_estimator;
 
 /// Settings as they are when every [estimator] key is left out.
-Case with_defaults(Case c) {
-  c.model.estimator = tv::Settings<double>{};
-  return c;
-}
+using dremlib::test::with_defaults;
 
 TEST(TimeVaryingNomoto, paper_settings_reach_the_reference_at_1_khz) {
   // [Ref-Dang2021] (1 kHz, first-order hold, exact steps): max error 2.5e-6; target: at most 1e-5.
@@ -99,6 +97,7 @@ TEST(TimeVaryingDefaults, instantaneous_mixing_with_more_rows_than_unknowns_is_e
   // Extension none with 7 constants for 5 unknowns: normal equations at every sample.
   auto c = with_defaults(dremlib::test::nomoto(1000.0));
   c.model.estimator.extension = tv::Extension::none;
+  c.model.estimator.refine = tv::Refine::none;  // no accumulated least squares to refine to
   c.model.estimator.set_lambdas({1, 2, 3, 4, 5, 6, 7});
   const double worst = run_estimator(c, 3.0).worst();
   std::printf("[ measured ] extension none, 7 rows for 5 unknowns: max error %.2e\n", worst);
@@ -163,15 +162,15 @@ TYPED_TEST_SUITE(TimeVaryingScalar, Scalars);
 TYPED_TEST(TimeVaryingScalar, nomoto_and_the_default_cases_within_the_measured_tolerance) {
   // Double reaches the sampling error (2.5e-6 paper, 1.5e-6 defaults); float is limited by its
   // rounding in the mixing of a poorly conditioned stack. Measured in float: paper 2.4e-4,
-  // defaults 6.8e-4 on the Nomoto example (float figures here move with any change of
-  // rounding); 1.27e-4, 1.06e-4,
+  // defaults 7.2e-4 on the Nomoto example (the least-squares refinement; the finite-time
+  // estimate alone 6.8e-4; float figures here move with any change of rounding); 1.27e-4, 1.06e-4,
   // 1.04e-4 on the three default cases.
   using S = TypeParam;
   const bool is_float = std::is_same_v<S, float>;
   const auto nomoto = dremlib::test::nomoto(1000.0);
   const auto data = dremlib::test::simulate(nomoto);
   EXPECT_LT(run_estimator<S>(nomoto, data, 3.0).worst(), is_float ? 1e-3 : 3e-6);
-  EXPECT_LT(run_estimator<S>(with_defaults(nomoto), data, 3.0).worst(), is_float ? 7e-4 : 2e-6);
+  EXPECT_LT(run_estimator<S>(with_defaults(nomoto), data, 3.0).worst(), is_float ? 8e-4 : 2e-6);
   EXPECT_LT(run_estimator<S>(dremlib::test::quadratic_a_linear_b(), 5.0).worst(),
             is_float ? 2.5e-4 : 1e-5);
   EXPECT_LT(run_estimator<S>(dremlib::test::sinusoidal_a_constant_b(), 5.0).worst(),
@@ -196,10 +195,68 @@ TEST(TimeVaryingNoise, documented_settings_beat_the_paper_under_white_noise) {
     d.model.estimator.gamma = 0.5;
     best += run_estimator(d, data, 3.0).worst() / seeds;
   }
-  // Measured over these five seeds: paper 3.07e-3, defaults 1.16e-3, best 9.7e-4.
+  // Measured over these five seeds: paper 3.07e-3, defaults 1.42e-3, best 9.9e-4 (without the
+  // refinement, refine = none: defaults 1.16e-3; the worst error over [3, 10] s falls on its
+  // first seconds, where a weighted mean of the least-squares solutions so far is smoother than
+  // the newest one; the final error is the refinement's, below).
   EXPECT_GT(paper, 2e-3) << paper;
-  EXPECT_LT(defaults, 0.45 * paper) << defaults;
+  EXPECT_LT(defaults, 0.5 * paper) << defaults;
   EXPECT_LT(best, 0.9 * defaults) << best;
+}
+
+TEST(TimeVaryingNoise, the_refined_estimate_is_the_least_squares_of_an_independent_filter) {
+  // Noise of sd 1e-3 on y: once refined, the defaults report the least squares of every sample's
+  // stacked regression along the generator. An independent computation of it: the Kalman filter
+  // of the baselines on the same rows (process noise 0, the exact transition exp(G h), a prior
+  // of variance 1e12, so that the prior weighs nothing), row by row without any square root.
+  // 20 seeds: the two final estimates agree to a hundredth of the estimate's own error.
+  // Over those seeds the finite-time estimate alone (refine = none) is about as accurate on
+  // this record (RMS relative error of a, a', b, b' in the last fifth: printed).
+  double gap = 0, err = 0, fifth[2] = {0, 0};
+  const int seeds = 20;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    auto c = with_defaults(dremlib::test::nomoto(1000.0, 1e-3, static_cast<unsigned>(seed)));
+    const auto data = dremlib::test::simulate(c);
+    for (int m = 0; m < 2; ++m) {
+      c.model.estimator.refine = m == 0 ? tv::Refine::rls : tv::Refine::none;
+      tv::Estimator<double> est(c.model);
+      using Kalman = dremlib::baselines::Kalman<double, Eigen::Dynamic, tv::max_unknowns>;
+      dremlib::baselines::KalmanConfig<double, Eigen::Dynamic, tv::max_unknowns> kc(
+          c.model.generator());
+      kc.initial_covariance = 1e12;
+      Kalman kalman(kc);
+      double t_prev = data.front().t;
+      long n = 0;
+      double sum = 0;
+      for (const auto& s : data) {
+        const auto& e = est.update({s.t, s.y_measured, {c.run.plant.f(s.y_measured), s.u}});
+        if (e.status == tv::SampleStatus::accepted) {
+          kalman.update(est.filters().y(), est.filters().phi(), s.t - t_prev);
+        }
+        t_prev = s.t;
+        if (s.t < 8.0) continue;
+        for (std::size_t j = 0; j < 2; ++j) {
+          sum += std::pow((e.value(0, int(j)) - s.a[j]) / s.a[0], 2) +
+                 std::pow((e.value(1, int(j)) - s.b[j]) / s.b[0], 2);
+        }
+        ++n;
+      }
+      fifth[m] += sum / n / (4 * seeds);
+      if (m == 1) continue;
+      const auto& e = est.error_bars();
+      ASSERT_TRUE(e.refined);
+      for (int i = 0; i < est.states(); ++i) {
+        gap = std::max(gap, std::abs(e.theta(i) - kalman.theta()(i)) / e.theta_sd(i));
+        err = std::max(err, std::abs(e.theta(i) - (i < 2 ? data.back().a : data.back().b)[i % 2]) /
+                                e.theta_sd(i));
+      }
+    }
+  }
+  std::printf(
+      "[ measured ] refined - Kalman <= %.1e sd (error <= %.1f sd); RMS relative error "
+      "in the last fifth: refine rls %.2e, none %.2e\n",
+      gap, err, std::sqrt(fifth[0]), std::sqrt(fifth[1]));
+  EXPECT_LT(gap, 1e-2);
 }
 
 TEST(TimeVaryingNoise, initial_error_removes_the_bias_of_a_bad_first_sample) {
@@ -366,3 +423,86 @@ TEST(TimeVaryingEstimator, rejected_samples_leave_the_state_as_it_was) {
 }
 
 }  // namespace
+
+namespace {
+
+// The final estimates and their sd over noise seeds: the ratio of the RMS sd to the RMS error
+// per entry (smallest and largest), the share of +-2 sd intervals that hold the truth, the
+// mean noise_sd.
+struct SpreadCheck {
+  double ratio_min = 1e300, ratio_max = 0, coverage = 0, noise_sd = 0;
+  double std_ratio_min = 1e300, std_ratio_max = 0;  // sd against the spread about the mean
+  double bias_max = 0;                              // |mean error| / spread about the mean
+};
+
+SpreadCheck check_spread(const dremlib::test::Case& base, int seeds) {
+  std::vector<std::vector<double>> err, sd;
+  SpreadCheck out;
+  int covered = 0, entries = 0;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    auto c = base;
+    c.run.seed = static_cast<unsigned>(seed);
+    tv::Estimator<double> est(c.model);
+    EXPECT_TRUE(est.valid());
+    dremlib::sim::NomotoSimulator simulator(c.run);
+    dremlib::sim::NomotoSample last;
+    for (long k = 0; k < simulator.samples(); ++k) {
+      last = simulator.next();
+      est.update({last.t, last.y_measured, {c.run.plant.f(last.y_measured), last.u}});
+    }
+    const auto& e = est.error_bars();
+    EXPECT_TRUE(e.refined);
+    std::vector<double> ei, si;
+    for (int k = 0; k < e.parameters; ++k) {
+      for (int j = 0; j < e.dim[static_cast<std::size_t>(k)]; ++j) {
+        const double truth = (k == 0 ? last.a : last.b)[static_cast<std::size_t>(j)];
+        ei.push_back(e.value(k, j) - truth);
+        si.push_back(e.sd(k, j));
+        covered += std::abs(ei.back()) <= 2 * si.back();
+        ++entries;
+      }
+    }
+    err.push_back(ei);
+    sd.push_back(si);
+    out.noise_sd += e.noise_sd / seeds;
+  }
+  for (std::size_t i = 0; i < err[0].size(); ++i) {
+    double spread = 0, mean_sd = 0;
+    for (int s = 0; s < seeds; ++s) {
+      spread += err[s][i] * err[s][i] / seeds;
+      mean_sd += sd[s][i] * sd[s][i] / seeds;
+    }
+    const double ratio = std::sqrt(mean_sd / spread);
+    out.ratio_min = std::min(out.ratio_min, ratio);
+    out.ratio_max = std::max(out.ratio_max, ratio);
+    double mean = 0;
+    for (int s = 0; s < seeds; ++s) mean += err[s][i] / seeds;
+    const double std = std::sqrt(std::max(spread - mean * mean, 0.0) * seeds / (seeds - 1));
+    out.std_ratio_min = std::min(out.std_ratio_min, std::sqrt(mean_sd) / std);
+    out.std_ratio_max = std::max(out.std_ratio_max, std::sqrt(mean_sd) / std);
+    out.bias_max = std::max(out.bias_max, std::abs(mean) / std);
+  }
+  out.coverage = double(covered) / entries;
+  return out;
+}
+
+}  // namespace
+
+TEST(TimeVaryingNoise, error_bars_match_the_spread_over_seeds_and_cover_the_truth) {
+  // White noise on y (the regressor y|y| formed from the noisy y), defaults, 20 seeds: the sd
+  // of each final estimate against the RMS error over the seeds.
+  for (const auto& [name, c] : dremlib::test::noisy_records()) {
+    const auto r = check_spread(c, 20);
+    std::printf(
+        "[ measured ] %s: sd / RMS error %.2f .. %.2f, sd / std %.2f .. %.2f, bias / std "
+        "<= %.2f, +-2 sd cover %.0f %%, noise_sd %.3e (true %.0e)\n",
+        name, r.ratio_min, r.ratio_max, r.std_ratio_min, r.std_ratio_max, r.bias_max,
+        100 * r.coverage, r.noise_sd, c.run.noise_std);
+    // The bar: the sd within a factor of 2 of the spread; the intervals cover about
+    // 95 % (measured 81 to 100 %).
+    EXPECT_GT(r.ratio_min, 0.5) << name;
+    EXPECT_LT(r.ratio_max, 2.0) << name;
+    EXPECT_GE(r.coverage, 0.75) << name;
+    EXPECT_NEAR(r.noise_sd, c.run.noise_std, 0.03 * c.run.noise_std) << name;
+  }
+}

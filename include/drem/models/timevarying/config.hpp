@@ -36,6 +36,7 @@
 #include "drem/common.hpp"
 #include "drem/estimator/extension.hpp"
 #include "drem/estimator/generator.hpp"
+#include "drem/estimator/refine.hpp"
 #include "drem/signal/hold.hpp"
 
 namespace dremlib::timevarying {
@@ -119,6 +120,7 @@ enum class Normalization { energy, peak };
 ///   (regression/square_root_kreisselmeier.hpp), so that float carries cond(R), not cond(M) =
 ///   cond(R)^2.
 using dremlib::Extension;
+using dremlib::Refine;
 
 /// The estimator's settings: the [estimator] table of the drem command.
 template <Real S>
@@ -140,6 +142,16 @@ struct Settings {
   /// prior_count = 0 means zeros, otherwise it must equal q.
   std::array<S, max_states> prior{};
   int prior_count = 0;
+  /// What is reported once the estimate is certified (estimator/refine.hpp): rls, the
+  /// least-squares solution of the Kreisselmeier extension (needs it), or none.
+  Refine refine = Refine::rls;
+  /// Length of the blocks the error bars cut the record into [s] (estimator/block_covariance.hpp);
+  /// 0: automatic, sd_block_time_constants / (the smallest filter constant), an eighth of the
+  /// slowest filter's time constant, with sd_lags = 8 earlier blocks: the residuals' correlation
+  /// over one time constant is taken in (measured in docs/timevarying.md).
+  S sd_block = S(0);
+  S sd_block_time_constants = S(0.125);
+  int sd_lags = 8;  ///< earlier blocks whose scores enter with Bartlett weights (0 .. 8)
 
   /// The paper's settings ([Dang2021], the Nomoto example): lambdas 1..q, instantaneous
   /// mixing by Cramer's rule, z(0) = y(0) taken as exact, gamma = 1000 on the raw Delta, rho = 1.
@@ -150,6 +162,7 @@ struct Settings {
     s.gamma = S(1000);
     s.rho = S(1);
     s.normalized = false;
+    s.refine = Refine::none;
     return s;
   }
 
@@ -328,6 +341,17 @@ struct Config {
             "extension", "must be none, normal_equations or kreisselmeier");
     s.check(!(std::isfinite(e.forgetting) && e.forgetting >= S(0)), "forgetting",
             "must be finite and >= 0");
+    if (!s.check(e.refine != Refine::none && e.refine != Refine::rls, "refine",
+                 "must be none or rls")) {
+      s.check(e.refine == Refine::rls && e.extension != Extension::kreisselmeier, "refine",
+              "rls is the least squares of the accumulated extension: it needs extension = "
+              "kreisselmeier (or refine = none)");
+    }
+    s.check(!(std::isfinite(e.sd_block) && e.sd_block >= S(0)), "sd_block",
+            "must be finite and >= 0 [s] (0: automatic)");
+    s.check(!(std::isfinite(e.sd_block_time_constants) && e.sd_block_time_constants > S(0)),
+            "sd_block_time_constants", "must be finite and > 0");
+    s.check(e.sd_lags < 0 || e.sd_lags > 8, "sd_lags", "must lie in 0 .. 8");
     s.check(!(std::isfinite(e.gamma) && e.gamma > S(0)), "gamma", "must be finite and > 0");
     s.check(!(e.rho > S(0) && e.rho <= S(1)), "rho", "must lie in (0, 1]");
     s.check(e.normalization != Normalization::energy && e.normalization != Normalization::peak,

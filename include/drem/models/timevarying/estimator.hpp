@@ -35,12 +35,15 @@
 // sample leaves the state as it was. Estimate::accepted is taken(status).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <type_traits>
 
 #include "drem/common.hpp"
+#include "drem/estimator/block_covariance.hpp"
 #include "drem/estimator/finite_time.hpp"
 #include "drem/estimator/generator.hpp"
 #include "drem/estimator/sample_status.hpp"
@@ -81,11 +84,26 @@ struct Estimate {
   S delta = S(0);          ///< Delta = det of the mixed regression at this sample
   /// w < rho (rho = 1: w < 1): the estimate is the data's, not the prior's.
   bool converged = false;
+  /// theta is the least-squares solution of the accumulated extension (refine = rls, once
+  /// converged), not the finite-time estimate.
+  bool refined = false;
+  /// The error bars, computed on demand by Estimator::error_bars() (update() leaves them NaN, so
+  /// that a caller at the sample rate does not pay for them). Standard deviations of theta's
+  /// entries (and of initial_error), from the extension's information and the residuals' batch
+  /// means (estimator/block_covariance.hpp); NaN until two blocks after convergence have been
+  /// seen, and without refine = rls.
+  Theta theta_sd;
+  S initial_error_sd = std::numeric_limits<S>::quiet_NaN();
+  /// RMS residual of the stacked rows Y_i - Phi_i theta; the rows are y minus low-passed y, so
+  /// for white noise on y this is its standard deviation. NaN without the accumulated extension.
+  S noise_sd = std::numeric_limits<S>::quiet_NaN();
   SampleStatus status = SampleStatus::first;  ///< what update() did with the sample
   bool accepted = false;  ///< taken(status): update() took the sample (false before any)
 
   /// a_k^(j)(t), the j-th derivative of parameter k (j = 0: the parameter).
   S value(int k, int j = 0) const { return theta(offset[static_cast<std::size_t>(k)] + j); }
+  /// Its standard deviation.
+  S sd(int k, int j = 0) const { return theta_sd(offset[static_cast<std::size_t>(k)] + j); }
 };
 
 template <Real S, Real Time = double>
@@ -97,6 +115,7 @@ class Estimator {
   using Bank = FilterBank<S>;
   using Core = FiniteTime<S, Dyn, max_unknowns>;
   using Accumulation = SquareRootKreisselmeier<S, Dyn, max_unknowns>;
+  using Covariance = BlockCovariance<S, Dyn, max_unknowns>;
   using Square = Matrix<S, Dyn, Dyn, max_unknowns, max_unknowns>;
   using Vec = Vector<S, Dyn, max_unknowns>;
   static_assert(std::is_same_v<typename Bank::Stack, Square> &&
@@ -121,7 +140,17 @@ class Estimator {
     energy_ = e.normalized && e.normalization == Normalization::energy;
     extend_ = e.extension == Extension::kreisselmeier;
     square_ = e.extension == Extension::none && bank_.rows() == u_;
-    if (extend_) accumulation_ = Accumulation(u_, e.forgetting);
+    if (extend_) {
+      accumulation_ = Accumulation(u_, e.forgetting);
+      S smallest = cfg_.lambda(0);
+      for (int i = 1; i < cfg_.banks(); ++i) smallest = std::min(smallest, cfg_.lambda(i));
+      const S block = e.sd_block > S(0) ? e.sd_block : e.sd_block_time_constants / smallest;
+      covariance_ = Covariance(u_, block, e.forgetting, e.sd_lags);
+    }
+    refine_ = extend_ && e.refine == Refine::rls;
+    ls_.setZero(u_);
+    r_inv_.setZero(u_, u_);
+    b_.setZero(u_, u_);
     m_.setZero(u_, u_);
     n_.setZero(u_);
     z_.setZero(u_);
@@ -141,6 +170,9 @@ class Estimator {
     if (!problems_.ok()) return;
     core_.reset();
     accumulation_.reset();
+    covariance_.reset();
+    refined_ = false;
+    ls_.setZero();
     m_.setZero();
     n_.setZero();
     z_.setZero();
@@ -183,6 +215,7 @@ class Estimator {
     if (energy_) scale_by_energy(delta, h);
     // A non-finite (Delta, Z) leaves the estimator as it was.
     const bool stepped = core_.update(delta, z_, h);
+    if (extend_) refine(h);
     t_ = s.t;
     publish(s.t, raw_delta);
     set_status(stepped ? SampleStatus::accepted : SampleStatus::out_of_range);
@@ -190,6 +223,12 @@ class Estimator {
   }
 
   const Estimate& estimate() const { return est_; }
+  /// The estimate with its error bars (theta_sd, initial_error_sd, noise_sd) computed for the
+  /// newest sample: O(unknowns^3), on demand rather than in every update().
+  const Estimate& error_bars() {
+    if (problems_.ok()) publish_error_bars();
+    return est_;
+  }
   const Problems& problems() const { return problems_; }
   bool valid() const { return problems_.ok(); }
   const Config<S>& config() const { return cfg_; }
@@ -224,12 +263,79 @@ class Estimator {
   }
 
   void publish(Time t, S delta) {
+    const Vec& theta = refined_ ? ls_ : core_.theta();
     est_.t = t;
-    est_.theta = core_.theta().head(q_);
-    est_.initial_error = u_ > q_ ? core_.theta()(q_) : S(0);
+    est_.theta = theta.head(q_);
+    est_.initial_error = u_ > q_ ? theta(q_) : S(0);
     est_.w = core_.max_w();
     est_.delta = delta;
     est_.converged = core_.converged();
+    est_.refined = refined_;
+    constexpr S nan = std::numeric_limits<S>::quiet_NaN();
+    est_.theta_sd.setConstant(q_, nan);
+    est_.initial_error_sd = nan;
+    est_.noise_sd = nan;
+  }
+
+  // The least-squares solution R^-1 zeta of the extension (refine = rls, once the finite-time
+  // estimate has converged), by back substitution; an unknown whose pivot |R_ii| has fallen to
+  // epsilon of the largest (e(0) under forgetting: its column dies out) keeps the finite-time
+  // value, which the data no longer overrule. Then the blocks of the error bars.
+  void refine(S h) {
+    refined_ = false;
+    if (refine_ && core_.converged()) {
+      const auto& r = accumulation_.r();
+      const auto& zeta = accumulation_.zeta();
+      const S floor = std::numeric_limits<S>::epsilon() * r.diagonal().cwiseAbs().maxCoeff();
+      for (int i = u_ - 1; i >= 0; --i) {
+        if (!(std::abs(r(i, i)) > floor)) {
+          ls_(i) = core_.theta()(i);
+          continue;
+        }
+        S v = zeta(i);
+        for (int j = i + 1; j < u_; ++j) v -= r(i, j) * ls_(j);
+        ls_(i) = v / r(i, i);
+      }
+      refined_ = ls_.allFinite();
+    }
+    if (covariance_.step(gen_, bank_.phi(), bank_.y(), h)) {
+      covariance_.close(gen_, refined_ ? ls_ : core_.theta(), refined_);
+    }
+  }
+
+  // theta_sd: the covariance M^-1 B M^-1 of the least-squares solution (block_covariance.hpp),
+  // M^-1 = R^-1 R^-T, over the leading unknowns whose pivots stand (an unknown that keeps its
+  // finite-time value at the end, e(0) under forgetting, has no sd); noise_sd from the
+  // extension's residual sum of squares.
+  void publish_error_bars() {
+    constexpr S nan = std::numeric_limits<S>::quiet_NaN();
+    const S rows = S(bank_.rows());
+    const S span = extend_ ? accumulation_.time() : S(0);
+    est_.noise_sd = span > S(0) ? std::sqrt(accumulation_.rss() / (span * rows)) : nan;
+    n_.setConstant(nan);
+    int p = 0;  // the unknowns that have an sd: 0 .. p-1
+    if (refined_ && covariance_.score_variance(b_)) {
+      const auto& r = accumulation_.r();
+      const S floor = std::numeric_limits<S>::epsilon() * r.diagonal().cwiseAbs().maxCoeff();
+      p = u_;
+      while (p > 0 && !(std::abs(r(p - 1, p - 1)) > floor)) --p;
+      for (int i = 0; i < p; ++i) {
+        if (!(std::abs(r(i, i)) > floor)) p = 0;
+      }
+    }
+    if (p > 0) {
+      r_inv_.setIdentity();
+      accumulation_.r().topLeftCorner(p, p).template triangularView<Eigen::Upper>().solveInPlace(
+          r_inv_.topLeftCorner(p, p));
+      m_.topLeftCorner(p, p).noalias() =
+          r_inv_.topLeftCorner(p, p) * r_inv_.topLeftCorner(p, p).transpose();  // M^-1
+      for (int i = 0; i < p; ++i) {
+        const S v = m_.row(i).head(p).dot(b_.topLeftCorner(p, p) * m_.col(i).head(p));
+        n_(i) = v >= S(0) ? std::sqrt(v) : nan;
+      }
+    }
+    est_.theta_sd = n_.head(q_);
+    est_.initial_error_sd = u_ > q_ ? n_(q_) : nan;
   }
 
   // Energy normalisation: (Delta, Z) <- (Delta, Z) / sqrt(E), E = sum of Delta_j^2 h_j up to
@@ -261,7 +367,11 @@ class Estimator {
   bool energy_ = false, extend_ = false;
   bool square_ = false;        // Extension::none and as many banks as unknowns: M = Phi, N = Y
   Accumulation accumulation_;  // the Kreisselmeier extension (extend_)
-  Square m_;                   // m_, n_: the normal equations mixed (neither square_ nor extend_)
+  Covariance covariance_;      // its error bars (extend_)
+  bool refine_ = false, refined_ = false;
+  Vec ls_;            // the extension's least-squares solution (refine_)
+  Square r_inv_, b_;  // R^-1 and the score's variance (the error bars)
+  Square m_;          // m_, n_: the normal equations mixed (neither square_ nor extend_)
   Vec n_, z_;
   S energy_scale_ = S(0), energy_sum_ = S(0);
   Estimate est_;
