@@ -7,6 +7,7 @@
 #include <Eigen/Dense>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <string>
 #include <vector>
@@ -150,6 +151,31 @@ TEST(Kvlcc2, constant_parameters_meet_the_least_squares_baseline) {
     EXPECT_GE(f, f_ls);
     EXPECT_GE(f, measured[i] - 0.2);
     EXPECT_GE(f_ls, 77.8);  // the baseline itself, as the data README reports (82-84 %)
+  }
+}
+
+// The defaults (refine = rls: the least squares of the extension once converged) on
+// the other run of the same manoeuvre: a model trained on 10_10_p run on 10_10_s, 20_10_p on
+// 20_10_s, against the least-squares baseline trained alike.
+TEST(Kvlcc2, defaults_validate_on_the_mirrored_run_at_least_as_well_as_least_squares) {
+  DREM_REQUIRE_REAL_DATA(dir);
+  for (int i : {0, 2}) {
+    SCOPED_TRACE(zigzags[i]);
+    const auto train = dremtest::read_csv(dir / "kvlcc2_hsva" / (std::string(zigzags[i]) + ".csv"));
+    const auto other =
+        dremtest::read_csv(dir / "kvlcc2_hsva" / (std::string(zigzags[i + 1]) + ".csv"));
+    const auto ls = least_squares(train);
+    const double f_ls = validate(other, [ls](double) { return ls; });
+    const auto e = identify(dir / "kvlcc2_hsva", zigzags[i],
+                            "examples/real-data/kvlcc2_constant.toml", {"estimator.gamma=1"});
+    const auto none =
+        identify(dir / "kvlcc2_hsva", zigzags[i], "examples/real-data/kvlcc2_constant.toml",
+                 {"estimator.refine=\"none\""});
+    const double f = validate(other, constant(e)), f_none = validate(other, constant(none));
+    std::printf(
+        "[ measured ] %s -> %s: defaults %.1f %%, refine none %.1f %%, least squares %.1f %%\n",
+        zigzags[i], zigzags[i + 1], f, f_none, f_ls);
+    EXPECT_GE(f, f_ls - 0.5);
   }
 }
 
