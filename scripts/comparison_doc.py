@@ -10,6 +10,8 @@ CASES = [
     ("nomoto", "Nomoto steering [Dang2021], noise-free", "nomoto", "none"),
     ("nomoto_noisy", "Nomoto steering [Dang2021], noisy", "nomoto --set noise.sd=1e-3",
      "white Gaussian noise of sd 1e-3 on y, as in [Ref-Dang2021]"),
+    ("nomoto_defaults_noisy", "Nomoto steering [Dang2021] (drem's default estimator), noisy",
+     "nomoto --set noise.sd=1e-3 --set estimator.preset=default", "the same as above"),
     ("chirp", "Power-law chirp [Korotina2020], noise-free", "chirp", "none"),
     ("chirp_noisy", "Power-law chirp [Korotina2020], noisy", "chirp --set noise.sd=0.015",
      "white Gaussian noise of sd 0.015 (1 % of A) on y"),

@@ -5,6 +5,7 @@
 #include <random>
 #include <vector>
 
+#include "drem/estimator/drem_stage.hpp"
 #include "drem/estimator/finite_time.hpp"
 #include "drem/estimator/gradient.hpp"
 #include "reference.hpp"
@@ -243,3 +244,45 @@ TEST(ScalarEstimatorsConfig, non_finite_input_or_bad_step_leaves_state_unchanged
 }
 
 }  // namespace
+
+// refine = rls in a DREM stage: once converged, theta() is the least-squares solution M^-1 N of
+// the accumulated extension (solved here independently by a Cholesky factorisation of the
+// stage's own M, N), while the finite-time estimate stays what it was (before convergence
+// theta() is that estimate); rls with the per-sample normal equations is a configuration error.
+TEST(DremStageRefine, converged_theta_is_the_least_squares_solution_of_the_extension) {
+  using Stage = dremlib::DremStage<double, 4>;
+  dremlib::DremSettings<double> s;
+  s.refine = dremlib::Refine::rls;
+  ASSERT_TRUE(s.validate().ok());
+  Stage stage(s);
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  const Eigen::Vector3d truth(1.5, -0.7, 0.2);
+  const double h = 1e-3;
+  bool seen_refined = false;
+  for (int k = 0; k < 3000; ++k) {
+    const double t = k * h;
+    Stage::Rows phi(2, 3);
+    phi << std::sin(3 * t), 1.0, std::cos(7 * t), std::cos(5 * t), t, 0.3;
+    Stage::Column y = phi * truth;
+    for (int i = 0; i < 2; ++i) y(i) += noise(rng);
+    if (k == 0) {
+      stage.first(phi, y);
+      continue;
+    }
+    ASSERT_TRUE(stage.step(phi, y, h));
+    if (!stage.refined()) {
+      EXPECT_EQ(stage.theta(), stage.estimator().theta()) << k;
+      continue;
+    }
+    seen_refined = true;
+    const Eigen::Vector3d ls = stage.m().ldlt().solve(stage.n());
+    EXPECT_LT((stage.theta() - ls).norm(), 1e-9 * ls.norm()) << k;
+  }
+  EXPECT_TRUE(seen_refined && stage.converged());
+  EXPECT_GT((stage.theta() - stage.estimator().theta()).norm(), 1e-6);  // a different estimate
+  s.extension = dremlib::Extension::normal_equations;
+  const auto p = s.validate();
+  ASSERT_FALSE(p.ok());
+  EXPECT_STREQ(p[0].key, "refine");
+}

@@ -36,6 +36,7 @@
 #include "drem/common.hpp"
 #include "drem/estimator/extension.hpp"
 #include "drem/estimator/finite_time.hpp"
+#include "drem/estimator/refine.hpp"
 #include "drem/regression/kreisselmeier.hpp"
 #include "drem/regression/mixing.hpp"
 #include "drem/regression/regression.hpp"
@@ -66,6 +67,11 @@ struct DremSettings {
   S rho = S(0.9);            ///< clip in (0, 1]
   GainScaling<S> scaling{true, S(0)};  ///< normalised by the peak |Delta| (the paper: not)
   Theta prior = Theta::Zero();         ///< the estimate before the data decide it (the paper: 0)
+  /// Once converged, report the extension's least-squares solution Z / Delta = M^-1 N (rls,
+  /// estimator/refine.hpp; needs the accumulated extension) or the finite-time estimate (none,
+  /// the default: on the noise-free PMSM drives rls leaves stage 1 3.8e-5 off in float against
+  /// 9e-6, and 3.7e-5 against 3e-5 on the 10 Ohm motor in double; docs/pmsm.md).
+  Refine refine = Refine::none;
 
   /// Problems named by field: "mu", "start", "settle_time_constants", "extension", "forgetting",
   /// "gamma", "rho", "peak_decay", "prior".
@@ -85,6 +91,12 @@ struct DremSettings {
     p.check(!(std::isfinite(scaling.peak_decay) && scaling.peak_decay >= S(0)), "peak_decay",
             "must be finite and >= 0 [1/s]");
     p.check(!prior.allFinite(), "prior", "the prior must be finite");
+    if (!p.check(refine != Refine::none && refine != Refine::rls, "refine",
+                 "must be none or rls")) {
+      p.check(refine == Refine::rls && extension != Extension::kreisselmeier, "refine",
+              "rls is the least squares of the accumulated extension: it needs extension = "
+              "kreisselmeier (or refine = none)");
+    }
     return p;
   }
 
@@ -103,6 +115,7 @@ struct DremSettings {
     s.rho = rho;
     s.scaling = scaling;
     s.prior = prior2;
+    s.refine = refine;
     return s;
   }
 
@@ -183,7 +196,8 @@ class DremStage {
       : extension_(s.extension),
         equilibrated_(s.equilibrated),
         kreisselmeier_(s.forgetting, Hold::first_order),
-        ft_(s.finite_time()) {
+        ft_(s.finite_time()),
+        refine_(s.refine == Refine::rls && s.extension == Extension::kreisselmeier) {
     DREM_ASSERT(s.validate().ok());
     reset();
   }
@@ -195,6 +209,7 @@ class DremStage {
     delta_ = S(0);
     z_.setZero();
     skipped_ = 0;
+    refined_ = false;
   }
 
   /// The regression of the first sample (the extension starts from zero).
@@ -222,10 +237,18 @@ class DremStage {
     mix_now();
     const bool ok = ft_.update(delta_, z_, h);
     if (!ok) ++skipped_;
+    refined_ = false;
+    if (refine_ && ft_.converged() && delta_ != S(0)) {
+      ls_ = z_ / delta_;  // M^-1 N, the least squares of every sample so far
+      refined_ = ls_.allFinite();
+    }
     return ok;
   }
 
-  const Theta& theta() const { return ft_.theta(); }
+  /// The estimate: the least-squares solution once refined, the finite-time estimate before.
+  const Theta& theta() const { return refined_ ? ls_ : ft_.theta(); }
+  /// theta() is the extension's least-squares solution (refine = rls, converged, Delta != 0).
+  bool refined() const { return refined_; }
   S w() const { return ft_.max_w(); }
   const Theta& w_all() const { return ft_.w(); }
   bool converged() const { return ft_.converged(); }
@@ -260,6 +283,10 @@ class DremStage {
   S delta_ = S(0);
   Theta z_ = Theta::Zero();
   long skipped_ = 0;
+  // Last, so that the members above keep their offsets (Eigen's reductions over the dynamic-row
+  // stacks start at the data's alignment, and the tests hold float results to their rounding).
+  Theta ls_ = Theta::Zero();
+  bool refine_ = false, refined_ = false;
 };
 
 static_assert(StackedRegressionEstimator<DremStage<double, 4>>);

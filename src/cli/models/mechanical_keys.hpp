@@ -43,6 +43,13 @@ inline std::vector<Key<Drem>> drem_keys(const std::string& prior_help) {
        io::choice<Drem, Extension>([](Drem& d) -> Extension& { return d.extension; },
                                    {{"kreisselmeier", Extension::kreisselmeier},
                                     {"normal_equations", Extension::normal_equations}})},
+      {"refine", "string",
+       "rls (once converged, the least squares of the kreisselmeier extension) or none (the "
+       "finite-time estimate throughout)",
+       "refine", "",
+       io::choice<Drem, dremlib::Refine>(
+           [](Drem& d) -> dremlib::Refine& { return d.refine; },
+           {{"rls", dremlib::Refine::rls}, {"none", dremlib::Refine::none}})},
       {"forgetting", "number", "Kreisselmeier forgetting rate [1/s]", "forgetting", "",
        io::value<Drem, double>([](Drem& d) -> double& { return d.forgetting; })},
       {"equilibrated", "boolean", "mix D M D with D = diag(M)^-1/2", "", "",

@@ -176,6 +176,7 @@ void levers() {
   seeds_row("defaults, gamma 5", c);
   c = defaults();
   c.stage1.drem.extension = c.stage2.drem.extension = Extension::normal_equations;
+  c.stage1.drem.refine = c.stage2.drem.refine = dremlib::Refine::none;
   seeds_row("defaults, instantaneous normal equations", c);
   c = defaults();
   c.stage2_torque = Stage2Torque::estimated_flux;

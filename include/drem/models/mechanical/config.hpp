@@ -80,6 +80,7 @@ struct Config {
     c.drem.mu = S(5000);
     c.drem.start = S(0.4);
     c.drem.extension = Extension::normal_equations;
+    c.drem.refine = Refine::none;
     c.drem.gamma = S(5);
     c.drem.rho = S(0.9);
     c.drem.scaling = {false, S(0)};

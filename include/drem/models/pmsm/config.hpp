@@ -158,6 +158,7 @@ struct Config {
     c.stage1.drem.mu = S(2000);
     c.stage1.drem.start = S(0.2);
     c.stage1.drem.extension = Extension::normal_equations;
+    c.stage1.drem.refine = Refine::none;
     c.stage1.drem.gamma = S(5);
     c.stage1.drem.rho = S(0.9);
     c.stage1.drem.scaling = {false, S(0)};
