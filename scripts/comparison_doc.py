@@ -81,7 +81,12 @@ GRIDS
                                                               # true_R, true_L, true_lambda_m, true_j, true_f, true_tau_L
 
 (the model's config keys are those of `drem estimate MODEL`; tau_L's error is then relative to the
-largest |true_tau_L|). The nomoto/timevarying model is compared on its scenario only.
+largest |true_tau_L|). The nomoto/timevarying model is compared on its scenario only. The
+mechanical model is compared on a log (`drem compare mechanical --input log.csv`: t, theta,
+torque and true_NAME for its friction model's parameters) or on its scenario, `drem compare axis`
+(the simulated axis of [mechanical.md](mechanical.md), whose `estimates.csv` is such a log); both
+add the inverse-model least squares `idim_ls`, an offline fit of the whole record, scored at its
+end.
 
 **Columns.** `final` is the relative error at the last sample (phi: absolute, rad; tau_L: relative
 to the load step); `settled at` the start of the last stretch within 1 % that lasts to the end (as
