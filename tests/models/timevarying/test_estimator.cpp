@@ -22,6 +22,20 @@ using dremlib::test::run_estimator;
 /// Settings as they are when every [estimator] key is left out.
 using dremlib::test::with_defaults;
 
+// The sanitizer build (clang, ASan + UBSan, -O1) runs the error bars on the first record only
+// (the paper's example at 1 kHz; 211 s for all six) and the refinement's comparison on 5 seeds: the
+// same code paths at a fraction of the samples; the full sets are the release build's.
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define DREM_TV_TEST_SANITIZED 1
+#endif
+#endif
+#ifdef DREM_TV_TEST_SANITIZED
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+
 TEST(TimeVaryingNomoto, paper_settings_reach_the_reference_at_1_khz) {
   // [Ref-Dang2021] (1 kHz, first-order hold, exact steps): max error 2.5e-6; target: at most 1e-5.
   const auto c = dremlib::test::nomoto(1000.0);
@@ -213,7 +227,7 @@ TEST(TimeVaryingNoise, the_refined_estimate_is_the_least_squares_of_an_independe
   // Over those seeds the finite-time estimate alone (refine = none) is about as accurate on
   // this record (RMS relative error of a, a', b, b' in the last fifth: printed).
   double gap = 0, err = 0, fifth[2] = {0, 0};
-  const int seeds = 20;
+  const int seeds = kSanitized ? 5 : 20;
   for (int seed = 1; seed <= seeds; ++seed) {
     auto c = with_defaults(dremlib::test::nomoto(1000.0, 1e-3, static_cast<unsigned>(seed)));
     const auto data = dremlib::test::simulate(c);
@@ -491,7 +505,9 @@ SpreadCheck check_spread(const dremlib::test::Case& base, int seeds) {
 TEST(TimeVaryingNoise, error_bars_match_the_spread_over_seeds_and_cover_the_truth) {
   // White noise on y (the regressor y|y| formed from the noisy y), defaults, 20 seeds: the sd
   // of each final estimate against the RMS error over the seeds.
-  for (const auto& [name, c] : dremlib::test::noisy_records()) {
+  const auto records = dremlib::test::noisy_records();
+  for (const auto& [name, c] : records) {
+    if (kSanitized && &c != &records.front().c) continue;  // the paper's example at 1 kHz
     const auto r = check_spread(c, 20);
     std::printf(
         "[ measured ] %s: sd / RMS error %.2f .. %.2f, sd / std %.2f .. %.2f, bias / std "
