@@ -13,6 +13,7 @@ drem_add_test(drem_chirp_long_record_tests test_long_record.cpp COST 9)
 
 drem_add_no_exceptions_rtti_check(chirp no_exceptions_rtti.cpp)
 
-# The figures of docs/chirp.md (not a test): build drem_chirp_figures and run it.
-add_executable(drem_chirp_figures chirp_figures.cpp)
+# The figures of docs/chirp.md (not a test): build drem_chirp_figures and run it (built only
+# when named: scripts/test does not compile it).
+add_executable(drem_chirp_figures EXCLUDE_FROM_ALL chirp_figures.cpp)
 target_link_libraries(drem_chirp_figures PRIVATE drem::drem drem_warnings)

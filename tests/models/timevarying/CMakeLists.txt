@@ -11,8 +11,9 @@ if(TARGET drem::sim)
     drem_add_test(drem_timevarying_tests ${drem_timevarying_sources} LIBS drem::sim UNITY)
   endif()
 
-  # Prints the figures quoted in docs/timevarying.md (not a test; run it by hand).
-  add_executable(drem_timevarying_figures figures.cpp)
+  # Prints the figures quoted in docs/timevarying.md (not a test; built only when named, as the
+  # page says: scripts/test does not compile it).
+  add_executable(drem_timevarying_figures EXCLUDE_FROM_ALL figures.cpp)
   target_link_libraries(drem_timevarying_figures PRIVATE drem::sim drem_warnings)
 endif()
 
