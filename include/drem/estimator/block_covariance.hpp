@@ -42,14 +42,6 @@
 
 namespace dremlib {
 
-/// The generator of constant parameters (G = 0) in the form the extension uses.
-template <Real S>
-struct ConstantGenerator {
-  template <typename Square>
-  void transition(S, Square&) const {}
-  bool is_constant() const { return true; }
-};
-
 template <Real S, int Q, int MaxQ = Q>
 class BlockCovariance {
  public:

@@ -286,7 +286,7 @@ class Estimator {
     if (refine_ && core_.converged()) {
       const auto& r = accumulation_.r();
       const auto& zeta = accumulation_.zeta();
-      const S floor = std::numeric_limits<S>::epsilon() * r.diagonal().cwiseAbs().maxCoeff();
+      const S floor = pivot_floor();
       for (int i = u_ - 1; i >= 0; --i) {
         if (!(std::abs(r(i, i)) > floor)) {
           ls_(i) = core_.theta()(i);
@@ -298,9 +298,15 @@ class Estimator {
       }
       refined_ = ls_.allFinite();
     }
-    if (covariance_.step(gen_, bank_.phi(), bank_.y(), h)) {
+    // The error bars exist only for the refined estimate: without refine nothing reads the blocks.
+    if (refine_ && covariance_.step(gen_, bank_.phi(), bank_.y(), h)) {
       covariance_.close(gen_, refined_ ? ls_ : core_.theta(), refined_);
     }
+  }
+
+  // The pivot below which an unknown counts as no longer determined: epsilon of the largest.
+  S pivot_floor() const {
+    return std::numeric_limits<S>::epsilon() * accumulation_.r().diagonal().cwiseAbs().maxCoeff();
   }
 
   // theta_sd: the covariance M^-1 B M^-1 of the least-squares solution (block_covariance.hpp),
@@ -316,7 +322,7 @@ class Estimator {
     int p = 0;  // the unknowns that have an sd: 0 .. p-1
     if (refined_ && covariance_.score_variance(b_)) {
       const auto& r = accumulation_.r();
-      const S floor = std::numeric_limits<S>::epsilon() * r.diagonal().cwiseAbs().maxCoeff();
+      const S floor = pivot_floor();
       p = u_;
       while (p > 0 && !(std::abs(r(p - 1, p - 1)) > floor)) --p;
       for (int i = 0; i < p; ++i) {
