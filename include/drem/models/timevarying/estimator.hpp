@@ -386,4 +386,12 @@ class Estimator {
   bool started_ = false;
 };
 
+// The project's own build compiles the common instances once (src/instances/timevarying.cpp), as it
+// does the PMSM and friction models' (docs/testing.md).
+#if defined(DREM_PREBUILT_INSTANCES) && defined(__cpp_exceptions)
+extern template class Estimator<double, double>;
+extern template class Estimator<float, double>;
+extern template class Estimator<float, float>;
+#endif
+
 }  // namespace dremlib::timevarying
