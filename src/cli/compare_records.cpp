@@ -24,6 +24,7 @@
 #include "models/columns.hpp"
 #include "models/mechanical.hpp"
 #include "models/pmsm.hpp"
+#include "models/timevarying.hpp"
 #include "text.hpp"
 
 namespace dremcli {
@@ -44,53 +45,49 @@ double ns_per_sample(std::size_t samples, F&& f) {
 
 }  // namespace
 
-std::shared_ptr<ComparisonRecord> record_nomoto(const dremlib::sim::NomotoRun& run_in,
-                                                const tv::Config<double>& cfg, bool noise_free) {
-  dremlib::sim::NomotoRun run = run_in;
-  if (noise_free) run.noise_std = 0;
+namespace {
+
+// The timevarying model on its samples, the truth per sample in the order of the estimated
+// columns (NAME, NAME_d1, ... for every parameter): one stage, the stacked banks.
+std::shared_ptr<ComparisonRecord> timevarying_record(const tv::Config<double>& cfg,
+                                                     const std::vector<tv::Sample<double>>& samples,
+                                                     std::vector<double> truth,
+                                                     std::vector<std::string> names,
+                                                     const std::string& label) {
   auto rec = std::make_shared<ComparisonRecord>();
-  rec->title = "nomoto";
-  rec->noisy = run_in.noise_std > 0;
+  rec->title = "timevarying";
   const auto est_ptr = std::make_unique<tv::Estimator<double>>(cfg);
   auto& est = *est_ptr;
-  if (!est.valid()) throw std::logic_error("nomoto: invalid estimator configuration");
+  if (!est.valid()) throw std::logic_error("timevarying: invalid estimator configuration");
   const auto& e0 = est.estimate();
   // Parameter (k, j): a_k's j-th derivative, theta index offset[k] + j.
   std::vector<std::pair<int, int>> index;
-  const char* names[2] = {"a", "b"};
-  for (int k = 0; k < e0.parameters && k < 2; ++k) {
-    for (int j = 0; j < e0.dim[static_cast<std::size_t>(k)]; ++j) {
-      rec->parameters.push_back(std::string(names[k]) + (j ? "_d" + std::to_string(j) : ""));
-      rec->scales.push_back(0);
-      index.emplace_back(k, j);
-    }
+  for (int k = 0; k < e0.parameters; ++k) {
+    for (int j = 0; j < e0.dim[static_cast<std::size_t>(k)]; ++j) index.emplace_back(k, j);
   }
+  if (names.size() != index.size() || truth.size() != index.size() * samples.size()) {
+    throw std::logic_error("timevarying: one name and one truth per estimated column");
+  }
+  rec->parameters = std::move(names);
+  rec->scales.assign(index.size(), 0);
+  rec->truth = std::move(truth);
   StageRecord stage;
   stage.name = "banks";
   stage.n = est.unknowns();
   stage.rows = est.filters().rows();
   stage.generator = cfg.template generator<Eigen::Dynamic, compare_max_unknowns>();
   for (std::size_t p = 0; p < rec->parameters.size(); ++p) stage.params.push_back(p);
-
-  dremlib::sim::NomotoSimulator sim(run);
-  std::vector<tv::Sample<double>> samples;
   double t_prev = 0;
-  while (!sim.done()) {
-    const auto s = sim.next();
-    const double ym = s.y_measured;
-    tv::Sample<double> in{s.t, ym, {ym * std::abs(ym), s.u}};
-    const auto& e = est.update(in);
-    if (!e.accepted) throw std::runtime_error("the estimator rejected a sample");
-    samples.push_back(in);
-    stage.add(samples.size() == 1 ? 0.0 : s.t - t_prev, est.filters().y(), est.filters().phi());
-    t_prev = s.t;
-    rec->t.push_back(s.t);
-    for (const auto& [k, j] : index) {
-      const auto& truth = k == 0 ? s.a : s.b;
-      rec->truth.push_back(j < 3 ? truth[static_cast<std::size_t>(j)]
-                                 : (k == 0 ? run.plant.a : run.plant.b)(s.t, j));
-      rec->drem.push_back(e.value(k, j));
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const auto& e = est.update(samples[i]);
+    if (!e.accepted) {
+      throw DataError(label + ": the estimator rejected the sample at t = " +
+                      format_number(samples[i].t) + " (" + to_string(e.status) + ")");
     }
+    stage.add(i == 0 ? 0.0 : samples[i].t - t_prev, est.filters().y(), est.filters().phi());
+    t_prev = samples[i].t;
+    rec->t.push_back(samples[i].t);
+    for (const auto& [k, j] : index) rec->drem.push_back(e.value(k, j));
   }
   rec->stages.push_back(std::move(stage));
   rec->drem_ns_per_update = ns_per_sample(samples.size(), [&] {
@@ -102,6 +99,40 @@ std::shared_ptr<ComparisonRecord> record_nomoto(const dremlib::sim::NomotoRun& r
   rec->values = [offsets](std::size_t, std::span<const double* const> theta, double* out) {
     for (std::size_t p = 0; p < offsets.size(); ++p) out[p] = theta[0][offsets[p]];
   };
+  return rec;
+}
+
+}  // namespace
+
+std::shared_ptr<ComparisonRecord> record_nomoto(const dremlib::sim::NomotoRun& run_in,
+                                                const tv::Config<double>& cfg, bool noise_free) {
+  dremlib::sim::NomotoRun run = run_in;
+  if (noise_free) run.noise_std = 0;
+  std::vector<std::string> names;
+  std::vector<std::pair<int, int>> index;
+  const char* symbols[2] = {"a", "b"};
+  for (int k = 0; k < cfg.parameters && k < 2; ++k) {
+    for (int j = 0; j < cfg.parameter[static_cast<std::size_t>(k)].dim(); ++j) {
+      names.push_back(std::string(symbols[k]) + (j ? "_d" + std::to_string(j) : ""));
+      index.emplace_back(k, j);
+    }
+  }
+  dremlib::sim::NomotoSimulator sim(run);
+  std::vector<tv::Sample<double>> samples;
+  std::vector<double> truth;
+  while (!sim.done()) {
+    const auto s = sim.next();
+    const double ym = s.y_measured;
+    samples.push_back({s.t, ym, {ym * std::abs(ym), s.u}});
+    for (const auto& [k, j] : index) {
+      const auto& value = k == 0 ? s.a : s.b;
+      truth.push_back(j < 3 ? value[static_cast<std::size_t>(j)]
+                            : (k == 0 ? run.plant.a : run.plant.b)(s.t, j));
+    }
+  }
+  auto rec = timevarying_record(cfg, samples, std::move(truth), std::move(names), "nomoto");
+  rec->title = "nomoto";
+  rec->noisy = run_in.noise_std > 0;
   return rec;
 }
 
@@ -415,6 +446,7 @@ std::shared_ptr<ComparisonRecord> record_input(const std::string& model, ConfigR
   std::optional<dremlib::chirp::Config<double>> chirp_cfg;
   std::optional<dremlib::pmsm::Config<double>> pmsm_cfg;
   std::optional<mech::Config<double>> mech_cfg;
+  std::unique_ptr<timevarying_cli::Regressors> tv_regressors;
   dremlib::baselines::InverseModelOptions idim;
   std::vector<std::string> inputs;
   std::vector<std::string> params;
@@ -446,9 +478,14 @@ std::shared_ptr<ComparisonRecord> record_input(const std::string& model, ConfigR
     if (!(idim.dead_band >= 0 && idim.dead_band < 1)) {
       config.fail("idim.dead_band", "must be >= 0 and < 1");
     }
+  } else if (model == "timevarying") {
+    tv_regressors = timevarying_cli::read_regressors(config);
+    inputs = tv_regressors->inputs();
+    params = tv_regressors->estimated();
   } else {
-    throw UsageError("drem compare --input supports the models chirp, pmsm and mechanical, not '" +
-                     model + "'");
+    throw UsageError(
+        "drem compare --input supports the models chirp, pmsm, mechanical and timevarying, not '" +
+        model + "'");
   }
   config.finish();
   config.print_warnings();
@@ -463,6 +500,7 @@ std::shared_ptr<ComparisonRecord> record_input(const std::string& model, ConfigR
   std::vector<dremlib::chirp::Sample<double>> chirp_samples;
   std::vector<dremlib::pmsm::Sample<double>> pmsm_samples;
   std::vector<mech::Sample<double>> mech_samples;
+  std::vector<tv::Sample<double>> tv_samples;
   double t_prev = 0, load = 0;
   std::size_t rows = 0;
   for (;;) {
@@ -482,6 +520,13 @@ std::shared_ptr<ComparisonRecord> record_input(const std::string& model, ConfigR
     truth.insert(truth.end(), row.begin() + static_cast<long>(first_truth), row.end());
     if (chirp_cfg) {
       chirp_samples.push_back({row[0], row[1]});
+    } else if (tv_regressors) {
+      tv::Sample<double> s;
+      const std::span<const double> in(row.data() + 1, inputs.size());
+      if (const auto bad = tv_regressors->sample(row[0], in, s)) {
+        throw DataError(reader.name() + ":" + std::to_string(reader.line()) + ": " + *bad);
+      }
+      tv_samples.push_back(s);
     } else if (mech_cfg) {
       mech_samples.push_back({row[0], row[1], row[2]});
     } else {
@@ -499,6 +544,10 @@ std::shared_ptr<ComparisonRecord> record_input(const std::string& model, ConfigR
     return chirp_record(*chirp_cfg, chirp_samples, truth);
   }
   if (mech_cfg) return record_mechanical(*mech_cfg, mech_samples, truth, idim, reader.name());
+  if (tv_regressors) {
+    return timevarying_record(tv_regressors->config(), tv_samples, std::move(truth), params,
+                              reader.name());
+  }
   return pmsm_record(*pmsm_cfg, pmsm_samples, truth, load > 0 ? load : 1.0);
 }
 

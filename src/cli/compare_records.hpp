@@ -49,10 +49,11 @@ std::shared_ptr<ComparisonRecord> record_mechanical(
     const std::vector<double>& truth, const dremlib::baselines::InverseModelOptions& idim,
     const std::string& name);
 
-// `drem compare MODEL --input FILE` (chirp, pmsm): the model's config keys as `drem estimate
-// MODEL` reads them, then the CSV: t, the model's input columns and the truth columns true_NAME
-// for every parameter (chirp: true_A, true_omega0, true_phi; pmsm: true_R, true_L, true_lambda_m,
-// true_j, true_f, true_tau_L). tau_L's error is relative to the largest |true_tau_L|.
+// `drem compare MODEL --input FILE` (chirp, pmsm, mechanical, timevarying): the model's config
+// keys as `drem estimate MODEL` reads them, then the CSV: t, the model's input columns and the
+// truth columns true_NAME for every estimated column (chirp: true_A, true_omega0, true_phi; pmsm:
+// true_R, true_L, true_lambda_m, true_j, true_f, true_tau_L; timevarying: true_NAME,
+// true_NAME_d1, ... as its output columns). tau_L's error is relative to the largest |true_tau_L|.
 std::shared_ptr<ComparisonRecord> record_input(const std::string& model, ConfigReader& config,
                                                const std::string& input);
 

@@ -161,9 +161,9 @@ int main(int argc, char** argv) {
       "compare", "DREM beside RLS, a Kalman filter and a plain gradient on a scenario's samples");
   std::string cmp_config;
   compare
-      ->add_option(
-          "SCENARIO", cmp.target,
-          "built-in scenario name or .toml file; with --input, the model (chirp, pmsm, mechanical)")
+      ->add_option("SCENARIO", cmp.target,
+                   "built-in scenario name or .toml file; with --input, the model (chirp, pmsm, "
+                   "mechanical, timevarying)")
       ->required();
   compare->add_option("-i,--input", cmp_input,
                       "CSV of samples with the model's input columns and the truth as true_NAME");

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "drem/sim/axis.hpp"
+#include "drem/sim/nomoto.hpp"
 #include "run_drem.hpp"
 
 namespace {
@@ -140,7 +141,9 @@ TEST(CompareCommand, pmsm_salient_writes_Ld_and_Lq) {
   const Rows rows = expect_complete_table({"pmsm-salient", "--set", "duration=0.8"},
                                           {"R", "Ld", "Lq", "lambda_m", "j", "f", "tau_L"});
   for (const auto& f : rows) {
-    if (f[0] == "drem") EXPECT_LT(std::stod(f[2]), 1e-3) << f[1];  // measured: 2.0e-4 at most
+    if (f[0] == "drem") {
+      EXPECT_LT(std::stod(f[2]), 1e-3) << f[1];  // measured: 2.0e-4 at most
+    }
   }
 }
 
@@ -220,6 +223,74 @@ TEST(CompareCommand, mechanical_on_a_logged_axis_adds_the_inverse_model_least_sq
     }
   }
   EXPECT_EQ(checked, 8);
+}
+
+// The paper's ship (the nomoto scenario's plant, 3 s, noise-free) logged with its truth, and the
+// timevarying model configured on the log as the scenario configures it: the same record, so
+// every method's figures equal the scenario's (only the timings and the tuning note differ).
+TEST(CompareCommand, timevarying_on_a_users_log_matches_the_scenario_it_was_logged_from) {
+  dremlib::sim::NomotoRun run;
+  run.duration = 3.0;
+  dremlib::sim::NomotoSimulator sim(run);
+  std::string csv = "t,r,rudder,true_a,true_a_d1,true_b,true_b_d1\n";
+  char buf[300];
+  while (!sim.done()) {
+    const auto s = sim.next();
+    std::snprintf(buf, sizeof buf, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", s.t, s.y_measured,
+                  s.u, s.a[0], s.a[1], s.b[0], s.b[1]);
+    csv += buf;
+  }
+  TempDir data;
+  const std::string input = data.write("ship.csv", csv);
+  const std::string config = data.write("ship.toml", R"toml(
+[model]
+output = "r"
+[[parameter]]
+name = "a"
+regressor = "r*abs(r)"
+degree = 1
+[[parameter]]
+name = "b"
+regressor = "rudder"
+degree = 1
+[estimator]
+preset = "paper"
+)toml");
+  const std::vector<std::string> params = {"a", "a_d1", "b", "b_d1"};
+  const Rows logged =
+      expect_complete_table({"timevarying", "--input", input, "-c", config}, params);
+  const Rows scenario = expect_complete_table({"nomoto", "--set", "duration=3"}, params);
+  ASSERT_EQ(logged.size(), scenario.size());
+  for (std::size_t i = 1; i < logged.size(); ++i) {
+    for (std::size_t c : {0u, 1u, 2u, 3u, 4u, 7u}) {
+      EXPECT_EQ(logged[i][c], scenario[i][c])
+          << logged[i][0] << " " << logged[i][1] << " column " << scenario[0][c];
+    }
+    if (logged[i][0] == "drem") {
+      EXPECT_LT(std::stod(logged[i][2]), 1e-6) << logged[i][1];
+    }
+  }
+}
+
+// A regressor that is not finite on a row is a data error naming the file and line.
+TEST(CompareCommand, timevarying_regressor_not_finite_is_a_data_error_naming_the_line) {
+  TempDir data;
+  std::string csv = "t,y,u,true_a\n";
+  for (int k = 0; k < 50; ++k) {
+    csv += std::to_string(k * 0.01) + ",1," + (k == 20 ? "-1" : "1") + ",0\n";
+  }
+  const std::string input = data.write("log.csv", csv);
+  const std::string config = data.write("m.toml", R"toml(
+[[parameter]]
+name = "a"
+regressor = "sqrt(u)"
+degree = 0
+)toml");
+  const auto r = run_drem(
+      {"compare", "timevarying", "--input", input, "-c", config, "-o", (data / "out").string()});
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("log.csv:22:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("regressor of parameter 'a'"), std::string::npos) << r.err;
 }
 
 TEST(CompareCommand, a_missing_truth_column_is_a_data_error_naming_it) {

@@ -278,13 +278,15 @@ std::vector<std::string> names_in(const std::string& expr) {
   return found.names;
 }
 
-class TimeVarying final : public Model {
+// The regressors of a configuration: the input columns (the output first, then every column the
+// regressors name) and, per row, the estimator's sample.
+class RegressorSet final : public timevarying_cli::Regressors {
  public:
-  // Parses the regressors (ConfigError naming parameter.N.regressor for a bad one), takes a
-  // regressor whose every column is held with zero-order hold, and builds the estimator.
-  TimeVarying(ConfigReader& config, tv::Config<double> cfg, std::vector<std::string> names,
-              const std::vector<std::string>& regressors, std::string output,
-              const std::vector<std::string>& held)
+  // Parses the regressors (ConfigError naming parameter.N.regressor for a bad one) and takes a
+  // regressor whose every column is held with zero-order hold.
+  RegressorSet(ConfigReader& config, tv::Config<double> cfg, std::vector<std::string> names,
+               const std::vector<std::string>& regressors, std::string output,
+               const std::vector<std::string>& held)
       : cfg_(cfg), names_(std::move(names)) {
     columns_.push_back(std::move(output));
     const auto is_held = [&held](const std::string& c) {
@@ -330,27 +332,23 @@ class TimeVarying final : public Model {
       for (const auto& c : used) all_held = all_held && is_held(c);
       if (all_held) cfg_.parameter[k].hold = dremlib::Hold::zero_order;
     }
-    est_ = std::make_unique<tv::Estimator<double>>(cfg_);
     for (int k = 0; k < cfg_.parameters; ++k) {
       const int dim = cfg_.parameter[static_cast<std::size_t>(k)].dim();
-      outputs_.push_back(names_[static_cast<std::size_t>(k)]);
+      estimated_.push_back(names_[static_cast<std::size_t>(k)]);
       for (int j = 1; j < dim; ++j) {
-        outputs_.push_back(names_[static_cast<std::size_t>(k)] + "_d" + std::to_string(j));
+        estimated_.push_back(names_[static_cast<std::size_t>(k)] + "_d" + std::to_string(j));
       }
     }
-    for (const char* c : {"w", "delta", "converged", "refined"}) outputs_.emplace_back(c);
-    const std::size_t parameters = outputs_.size() - 4;
-    for (std::size_t i = 0; i < parameters; ++i) outputs_.push_back(outputs_[i] + "_sd");
-    outputs_.emplace_back("noise_sd");
   }
 
-  std::vector<std::string> inputs() const override { return columns_; }
-  std::vector<std::string> outputs() const override { return outputs_; }
+  const tv::Config<double>& config() const override { return cfg_; }
+  const std::vector<std::string>& inputs() const override { return columns_; }
+  const std::vector<std::string>& estimated() const override { return estimated_; }
 
-  RowError update(double t, std::span<const double> in, std::span<double> out) override {
+  RowError sample(double t, std::span<const double> in, tv::Sample<double>& s) override {
     for (std::size_t i = 0; i < in.size(); ++i) values_[i] = in[i];
     t_ = t;
-    tv::Sample<double> s{t, values_[0], {}};
+    s = {t, values_[0], {}};
     for (std::size_t k = 0; k < parsers_.size(); ++k) {
       const double f = direct_[k] == time_index ? t
                        : direct_[k] >= 0        ? values_[static_cast<std::size_t>(direct_[k])]
@@ -361,6 +359,49 @@ class TimeVarying final : public Model {
       }
       s.f[k] = f;
     }
+    return std::nullopt;
+  }
+
+ private:
+  // Index of a column among the inputs, adding it when new.
+  int column(ConfigReader& config, const std::string& key, const std::string& name) {
+    for (std::size_t i = 0; i < columns_.size(); ++i) {
+      if (columns_[i] == name) return static_cast<int>(i);
+    }
+    if (columns_.size() >= max_columns) config.fail(key, "too many input columns");
+    columns_.push_back(name);
+    return static_cast<int>(columns_.size() - 1);
+  }
+
+  tv::Config<double> cfg_;
+  std::vector<std::string> names_;
+  std::vector<std::string> columns_;    // inputs: the output first, then the regressors' columns
+  std::vector<std::string> estimated_;  // NAME, NAME_d1, ... for every parameter
+  std::vector<std::unique_ptr<mu::Parser>> parsers_;
+  static constexpr int time_index = -2;
+  std::vector<int> direct_;  // column of a regressor given by name; -1 an expression; -2 t
+  std::array<double, max_columns> values_{};
+  double t_ = 0.0;  // the variable t of the expressions
+};
+
+class TimeVarying final : public Model {
+ public:
+  explicit TimeVarying(std::unique_ptr<RegressorSet> regressors)
+      : regressors_(std::move(regressors)),
+        est_(std::make_unique<tv::Estimator<double>>(regressors_->config())) {
+    outputs_ = regressors_->estimated();
+    for (const char* c : {"w", "delta", "converged", "refined"}) outputs_.emplace_back(c);
+    const std::size_t parameters = outputs_.size() - 4;
+    for (std::size_t i = 0; i < parameters; ++i) outputs_.push_back(outputs_[i] + "_sd");
+    outputs_.emplace_back("noise_sd");
+  }
+
+  std::vector<std::string> inputs() const override { return regressors_->inputs(); }
+  std::vector<std::string> outputs() const override { return outputs_; }
+
+  RowError update(double t, std::span<const double> in, std::span<double> out) override {
+    tv::Sample<double> s;
+    if (auto bad = regressors_->sample(t, in, s)) return bad;
     if (!est_->update(s).accepted) {
       return "sample rejected by the estimator at t = " + format_number(t);
     }
@@ -380,32 +421,14 @@ class TimeVarying final : public Model {
     return std::nullopt;
   }
 
-  const tv::Config<double>& config() const { return cfg_; }
-
  private:
-  // Index of a column among the inputs, adding it when new.
-  int column(ConfigReader& config, const std::string& key, const std::string& name) {
-    for (std::size_t i = 0; i < columns_.size(); ++i) {
-      if (columns_[i] == name) return static_cast<int>(i);
-    }
-    if (columns_.size() >= max_columns) config.fail(key, "too many input columns");
-    columns_.push_back(name);
-    return static_cast<int>(columns_.size() - 1);
-  }
-
-  tv::Config<double> cfg_;
-  std::vector<std::string> names_;
-  std::vector<std::string> columns_;  // inputs: the output first, then the regressors' columns
+  std::unique_ptr<RegressorSet> regressors_;
   std::vector<std::string> outputs_;
-  std::vector<std::unique_ptr<mu::Parser>> parsers_;
-  static constexpr int time_index = -2;
-  std::vector<int> direct_;  // column of a regressor given by name; -1 an expression; -2 t
-  std::array<double, max_columns> values_{};
-  double t_ = 0.0;                              // the variable t of the expressions
   std::unique_ptr<tv::Estimator<double>> est_;  // ~120 kB: on the heap, built once
 };
 
-std::unique_ptr<Model> make_timevarying(ConfigReader& config) {
+// The [model], [[parameter]] and [estimator] keys, checked (before any data is read).
+std::unique_ptr<RegressorSet> read_set(ConfigReader& config) {
   const ModelSettings defaults;
   const std::string output = config.get("model.output", defaults.output);
   if (output.empty() || output == "t") {
@@ -469,10 +492,19 @@ std::unique_ptr<Model> make_timevarying(ConfigReader& config) {
       }
     }
   }
-  return std::make_unique<TimeVarying>(config, cfg, names, regressors, output, held);
+  return std::make_unique<RegressorSet>(config, cfg, names, regressors, output, held);
+}
+
+std::unique_ptr<Model> make_timevarying(ConfigReader& config) {
+  return std::make_unique<TimeVarying>(read_set(config));
 }
 
 }  // namespace
+
+std::unique_ptr<timevarying_cli::Regressors> timevarying_cli::read_regressors(
+    ConfigReader& config) {
+  return read_set(config);
+}
 
 const ModelAdapter& timevarying_model() {
   static const ModelAdapter adapter{
