@@ -13,10 +13,12 @@
 // (ConfigReader: typed getters, unknown keys reported, --set overrides).
 //
 // The framework writes DIR/estimates.csv (t, then columns()), DIR/summary.json (for each
-// parameter: final true value, estimate, relative error, and settled_at, the first time after
-// which the relative error stays within 1 %) and the figures as PNG through python/drem_plot.py.
+// parameter: final true value, estimate, relative error, settled_at, the first time after which
+// the relative error stays within 1 %, and crb where the scenario gives one) and the figures as PNG
+// through python/drem_plot.py.
 #pragma once
 
+#include <limits>
 #include <memory>
 #include <span>
 #include <string>
@@ -35,6 +37,10 @@ struct ParameterSpec {
   // The relative error is |estimate - truth| / scale; scale 0 means |truth| of the same row
   // (give a scale for a parameter whose true value is zero, or passes through it).
   double scale = 0;
+  // The Cramér-Rao bound on the standard deviation of an unbiased estimate from the record's
+  // samples, in the parameter's unit; written to summary.json as "crb" when finite (the chirp
+  // scenario with noise).
+  double crb = std::numeric_limits<double>::quiet_NaN();
 };
 
 // One line in a figure. style: truth (dashed, dark), estimate (solid), error (solid; with

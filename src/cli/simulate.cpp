@@ -116,7 +116,8 @@ std::string summary_json(const std::string& scenario, const Recorder& rec) {
          ": {\"true\": " + json_number(tr.last_truth()) +
          ", \"estimate\": " + json_number(tr.last_estimate()) +
          ", \"rel_error\": " + json_number(tr.last_rel_error()) +
-         ", \"settled_at\": " + (settled ? json_number(*settled) : std::string("null")) + "}";
+         ", \"settled_at\": " + (settled ? json_number(*settled) : std::string("null")) +
+         (std::isfinite(params[i].crb) ? ", \"crb\": " + json_number(params[i].crb) : "") + "}";
   }
   s += params.empty() ? "}\n}\n" : "\n  }\n}\n";
   return s;

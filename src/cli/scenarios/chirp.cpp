@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "compare_records.hpp"
+#include "drem/models/chirp/cramer_rao.hpp"
 #include "drem/models/chirp/estimator.hpp"
 #include "drem/sim/chirp.hpp"
 #include "key_table.hpp"
@@ -93,11 +94,18 @@ class ChirpScenario final : public Simulation {
   std::vector<std::string> columns() const override { return columns_list; }
 
   std::vector<ParameterSpec> parameters() const override {
-    return {{.name = "A", .true_column = "A_true", .estimate_column = "A"},
-            {.name = "omega0", .true_column = "omega0_true", .estimate_column = "omega0"},
-            // phi in [0, 2 pi): its error is taken on the representative nearest the truth,
-            // absolute in rad (scale 1).
-            {.name = "phi", .true_column = "phi_true", .estimate_column = "phi_near", .scale = 1}};
+    std::vector<ParameterSpec> p = {
+        {.name = "A", .true_column = "A_true", .estimate_column = "A"},
+        {.name = "omega0", .true_column = "omega0_true", .estimate_column = "omega0"},
+        // phi in [0, 2 pi): its error is taken on the representative nearest the truth,
+        // absolute in rad (scale 1).
+        {.name = "phi", .true_column = "phi_true", .estimate_column = "phi_near", .scale = 1}};
+    if (noise_sd_ > 0) {  // the bound of the samples run() makes
+      const auto crb = dremlib::chirp::cramer_rao_bound(sig_.A, sig_.omega0, sig_.n, sig_.phi,
+                                                        noise_sd_, t0_, t_end_, rate_);
+      for (int i = 0; i < 3; ++i) p[static_cast<std::size_t>(i)].crb = crb(i);
+    }
+    return p;
   }
 
   std::vector<Figure> figures() const override {

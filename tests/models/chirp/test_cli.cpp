@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "drem/models/chirp/cramer_rao.hpp"
 #include "run_drem.hpp"
 
 namespace {
@@ -165,6 +166,34 @@ TEST_F(CliChirp, simulate_runs_the_paper_example_and_summarises_it) {
   const auto lines = lines_of(dremtest::read_file(dir / "out" / "estimates.csv"));
   EXPECT_EQ(lines.size(), 1u + 4001u);  // every 10th of 40001 samples
   EXPECT_EQ(lines[0].rfind("t,y,A_true,A,", 0), 0u) << lines[0];
+}
+
+// With noise, summary.json gives each parameter's Cramér-Rao bound for the record's samples (the
+// library's), and without noise none.
+TEST_F(CliChirp, simulate_with_noise_gives_the_cramer_rao_bound_in_the_summary) {
+  const auto bound = dremlib::chirp::cramer_rao_bound(1.5, 2.1, 3.0, 0.0, 0.015, 1.0, 3.0, 2000.0);
+  for (const char* sd : {"noise.sd=0.015", "noise.sd=0"}) {
+    const std::string out = (dir / "out").string();
+    const auto r = run_drem({"simulate", "chirp", "-o", out, "--set", "signal.t_end=3", "--set",
+                             "signal.rate=2000", "--set", sd},
+                            {.env = {{"DREM_PYTHON", "/nonexistent/python3"}}});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const std::string summary = dremtest::read_file(dir / "out" / "summary.json");
+    int i = 0;
+    for (const char* name : {"\"A\"", "\"omega0\"", "\"phi\""}) {
+      const auto at = summary.find(name);
+      ASSERT_NE(at, std::string::npos) << summary;
+      const auto end = summary.find('}', at);
+      const auto crb = summary.find("\"crb\": ", at);
+      if (sd == std::string("noise.sd=0")) {
+        EXPECT_TRUE(crb == std::string::npos || crb > end) << name << " in " << summary;
+      } else {
+        ASSERT_LT(crb, end) << name << " in " << summary;
+        EXPECT_NEAR(std::stod(summary.substr(crb + 7)), bound(i), 1e-12 * bound(i)) << name;
+      }
+      ++i;
+    }
+  }
 }
 
 TEST_F(CliChirp, simulate_rejects_a_bad_scenario_key) {
