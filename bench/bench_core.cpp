@@ -34,6 +34,9 @@ BENCHMARK(run_model<dremlib::bench::ChirpUpdate<double, false>>)
     ->Name("chirp_update_defaults/double");
 BENCHMARK(run_model<dremlib::bench::ChirpUpdate<float, false>>)
     ->Name("chirp_update_defaults/float");
+BENCHMARK(run_model<dremlib::bench::ChirpRefinedUpdate<double>>)
+    ->Name("chirp_update_refined/double");
+BENCHMARK(run_model<dremlib::bench::ChirpRefinedUpdate<float>>)->Name("chirp_update_refined/float");
 BENCHMARK(run_model<dremlib::bench::TimevaryingUpdate<double>>)->Name("timevarying_update/double");
 BENCHMARK(run_model<dremlib::bench::TimevaryingUpdate<float>>)->Name("timevarying_update/float");
 BENCHMARK(run_model<dremlib::bench::TimevaryingUpdate<double, false>>)

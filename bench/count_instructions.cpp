@@ -61,6 +61,8 @@ constexpr Entry kWorkloads[] = {
     {"chirp_update/float", run_model<ChirpUpdate<float>>},
     {"chirp_update_defaults/double", run_model<ChirpUpdate<double, false>>},
     {"chirp_update_defaults/float", run_model<ChirpUpdate<float, false>>},
+    {"chirp_update_refined/double", run_model<ChirpRefinedUpdate<double>>},
+    {"chirp_update_refined/float", run_model<ChirpRefinedUpdate<float>>},
     {"timevarying_update/double", run_model<TimevaryingUpdate<double>>},
     {"timevarying_update/float", run_model<TimevaryingUpdate<float>>},
     {"timevarying_update_defaults/double", run_model<TimevaryingUpdate<double, false>>},

@@ -29,6 +29,7 @@
 #include "drem/models/timevarying/estimator.hpp"
 #include "drem/sim/axis.hpp"
 #include "drem/sim/chirp.hpp"
+#include "drem/sim/noise.hpp"
 #include "drem/sim/nomoto.hpp"
 #include "drem/sim/pmsm_drive.hpp"
 
@@ -225,6 +226,46 @@ class ChirpUpdate {
   }
   Estimator est_;
   Replay<typename Estimator::Sample> replay_;
+};
+
+/// chirp_update_refined: the defaults with refine = rls on the paper's example with white noise
+/// of 1 % of A, at 10 kHz: warm-up to 4.5 s (the refinement runs from about 3.6 s), then the
+/// samples of [4.5, 14.5) s as recorded. The refinement fits the signal itself, so a replay with
+/// time moved on would lose its lock; at the end of the record the estimator restarts and runs
+/// the warm-up again inside the measured loop, once per 100000 updates (under 5 % of the figure).
+template <typename S>
+class ChirpRefinedUpdate {
+ public:
+  using Estimator = chirp::Estimator<S, double>;
+  ChirpRefinedUpdate() : est_(make_config()) {
+    const sim::PowerLawChirp sig{};
+    sim::GaussianNoise noise(1);
+    for (long k = 0; k < 135001; ++k) {
+      const long double t = 1.0L + static_cast<long double>(k) / 10000.0L;
+      samples_.push_back({static_cast<double>(t), S(sig.value(t) + noise(0.015))});
+    }
+    warm_up();
+  }
+  void step() {
+    if (k_ == samples_.size()) warm_up();
+    est_.update(samples_[k_++]);
+  }
+  S value() const { return est_.estimate().A; }
+
+ private:
+  static constexpr std::size_t warm_samples = 35000;
+  static typename Estimator::Config make_config() {
+    typename Estimator::Config c;
+    c.refine = Refine::rls;
+    return c;
+  }
+  void warm_up() {
+    est_.reset();
+    for (k_ = 0; k_ < warm_samples; ++k_) est_.update(samples_[k_]);
+  }
+  Estimator est_;
+  std::vector<typename Estimator::Sample> samples_;
+  std::size_t k_ = 0;
 };
 
 /// timevarying_update: the Nomoto example ([Dang2021], scenarios/nomoto.toml) with the paper's

@@ -9,7 +9,8 @@
 //     .run(t, y, every) -> dict        whole arrays in C++, GIL released; rows 0, every, ...
 //     .reset()
 //   _drem.chirp.columns                t, A, omega0, phi, theta1, theta2, theta3, delta,
-//                                      settled, w, anchor (the CLI's output, after t)
+//                                      settled, w, anchor, refined, A_sd, omega0_sd, phi_sd,
+//                                      noise_sd (the CLI's output, after t)
 //
 // A rejected sample (t or y not finite, t before t0, t not increasing, t <= 0 as the first t
 // when there is no t0) raises ValueError and leaves the state as it was; run() names the row.
@@ -36,6 +37,10 @@ using Est = chirp::Estimator<double>;
 namespace columns = dremcli::columns;
 constexpr std::size_t ncols = 1 + columns::chirp.size();  // t, then the drem command's columns
 constexpr std::size_t settled_col = 1 + columns::chirp_settled;
+constexpr std::size_t refined_col = 1 + columns::chirp_refined;
+constexpr bool is_flag(std::size_t j) {
+  return j == settled_col || j == refined_col;
+}
 const char* name(std::size_t j) {
   return j == 0 ? "t" : columns::chirp[j - 1];
 }
@@ -64,8 +69,7 @@ class Stream {
     if (const char* why = step(t, y, row)) throw py::value_error(reason(why, t, y));
     py::tuple out(ncols);
     for (std::size_t j = 0; j < row.size(); ++j) {
-      out[j] =
-          j == settled_col ? py::object(py::bool_(row[j] != 0)) : py::object(py::float_(row[j]));
+      out[j] = is_flag(j) ? py::object(py::bool_(row[j] != 0)) : py::object(py::float_(row[j]));
     }
     return out;
   }
@@ -83,7 +87,6 @@ class Stream {
       out.emplace_back(static_cast<py::ssize_t>(rows));
       ptr[j] = out.back().mutable_data();
     }
-    py::array_t<bool> settled(static_cast<py::ssize_t>(rows));
     const double* tp = t.data();
     const double* yp = y.data();
     const char* why = nullptr;
@@ -107,14 +110,16 @@ class Stream {
     if (why) {
       throw py::value_error("row " + std::to_string(bad) + ": " + reason(why, tp[bad], yp[bad]));
     }
-    {
-      auto s = settled.mutable_unchecked<1>();
-      for (std::size_t k = 0; k < rows; ++k)
-        s(static_cast<py::ssize_t>(k)) = ptr[settled_col][k] != 0;
-    }
     py::dict d;
     for (std::size_t j = 0; j < ncols; ++j) {
-      d[name(j)] = j == settled_col ? py::object(settled) : py::object(out[j]);
+      if (!is_flag(j)) {
+        d[name(j)] = out[j];
+        continue;
+      }
+      py::array_t<bool> flag(static_cast<py::ssize_t>(rows));
+      auto f = flag.mutable_unchecked<1>();
+      for (std::size_t k = 0; k < rows; ++k) f(static_cast<py::ssize_t>(k)) = ptr[j][k] != 0;
+      d[name(j)] = flag;
     }
     return d;
   }

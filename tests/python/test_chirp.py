@@ -68,7 +68,9 @@ def test_streaming_update_equals_batch_exactly():
     for k, (tk, yk) in enumerate(zip(t, y)):
         e = est.update(tk, yk)
         if k % 97 == 0 or k == t.size - 1:
-            assert tuple(e) == tuple(res[c][k] for c in res.columns)
+            # the sd columns are NaN before a refinement: equal as arrays, NaN to NaN
+            np.testing.assert_array_equal(np.array(tuple(e), dtype=float),
+                                          [res[c][k] for c in res.columns])
 
 
 def test_run_in_chunks_continues_the_state():
@@ -99,15 +101,27 @@ def test_result_is_named_columns_unpacks_as_tuple_and_to_dict():
     t, y = chirp_record(t_end=2.0)
     res = drem.chirp.estimate(t, y, n=N_EXP)
     assert res.columns == ("t", "A", "omega0", "phi", "theta1", "theta2", "theta3", "delta",
-                           "settled", "w", "anchor")
+                           "settled", "w", "anchor", "refined", "A_sd", "omega0_sd", "phi_sd",
+                           "noise_sd")
     tt, A, omega0, phi, *rest = res
-    assert len(rest) == 7 and A is res.A and phi is res["phi"] and omega0 is res[2]
+    assert len(rest) == 12 and A is res.A and phi is res["phi"] and omega0 is res[2]
     np.testing.assert_array_equal(tt, t)
     d = res.to_dict()
     assert list(d) == list(res.columns) and d["w"] is res.w
-    assert res.settled.dtype == bool
+    assert res.settled.dtype == bool and res.refined.dtype == bool
     with pytest.raises(AttributeError, match="no column 'R'"):
         res.R
+
+
+def test_refine_rls_gives_the_refined_estimate_with_its_error_bars():
+    t, noisy = chirp_record(t_end=6.0, noise=0.015)
+    res = drem.chirp.estimate(t, noisy, n=N_EXP, refine="rls")
+    plain = drem.chirp.estimate(t, noisy, n=N_EXP)
+    assert res.refined[-1] and not plain.refined.any()
+    assert np.isnan(plain.A_sd).all()
+    np.testing.assert_array_equal(res.theta1, plain.theta1)  # the finite-time estimate's
+    assert abs(res.A[-1] - 1.5) < 4 * res.A_sd[-1] < 4e-3
+    assert abs(res.noise_sd[-1] / 0.015 - 1) < 0.05
 
 
 def test_y_as_one_row_python_control_convention():
@@ -177,7 +191,8 @@ def test_streaming_rejected_sample_raises_and_leaves_the_state():
         est.update(t[500], float("inf"))
     with pytest.raises(ValueError, match="not greater than the previous t"):
         est.update(t[400], y[400])
-    assert est.update(t[500], y[500]) == ref.update(t[500], y[500])
+    np.testing.assert_array_equal(np.array(tuple(est.update(t[500], y[500])), dtype=float),
+                                  np.array(tuple(ref.update(t[500], y[500])), dtype=float))
 
 
 def test_batch_releases_the_gil():

@@ -17,7 +17,9 @@ enum class Refine {
   none,
   /// Once the finite-time estimate is certified: the least-squares solution M^-1 N of the
   /// accumulated extension (recursive least squares in information form); the finite-time
-  /// estimate before. Needs the accumulated extension.
+  /// estimate before. Needs the accumulated extension. The chirp, whose regression is not its
+  /// signal model, refines by recursive least squares on the signal model linearised at its
+  /// estimate (recursive Gauss-Newton, models/chirp/refinement.hpp).
   rls,
 };
 

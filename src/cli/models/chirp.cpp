@@ -2,7 +2,9 @@
 // ([Korotina2020])
 // from a CSV with columns t, y; the library model dremlib::chirp (include/drem/models/chirp/).
 //
-// Output columns: A, omega0, phi, theta1, theta2, theta3, delta, settled, then w and anchor.
+// Output columns: A, omega0, phi, theta1, theta2, theta3, delta, settled, then w and anchor, then
+// refined, A_sd, omega0_sd, phi_sd, noise_sd (estimator.refine = "rls": A, omega0 and phi are the
+// refinement's once refined is 1; the sd columns NaN before).
 // theta = (y, y', omega0^2) at t = anchor (the paper's theta while anchor = t0; the anchor moves
 // every estimator.reanchor seconds once settled); settled is 1 or 0; w is the share of the
 // initial error still left. Without signal.t0 the first row's t is t0; a row before t0 is a data
@@ -78,6 +80,13 @@ std::vector<Key<Cfg>> rows() {
        "clock",
        io::choice<Cfg, Clock>([](Cfg& c) -> Clock& { return c.clock; },
                               {{"t", Clock::t}, {"tau", Clock::tau}}, "must be")},
+      {"estimator.refine", "string",
+       "rls (from w <= 1e-2 on, the least-squares fit of the signal model by recursive "
+       "Gauss-Newton, with error bars) or none (the finite-time estimate throughout)",
+       "refine", "refine",
+       io::choice<Cfg, dremlib::Refine>(
+           [](Cfg& c) -> dremlib::Refine& { return c.refine; },
+           {{"none", dremlib::Refine::none}, {"rls", dremlib::Refine::rls}}, "must be")},
       {"estimator.settle_w", "number",
        "settled once the share of the initial error left is below this", "settle_w", "settle_w",
        io::value<Cfg, double>([](Cfg& c) -> double& { return c.settle_w; })},

@@ -189,10 +189,14 @@ void mechanical_row(const Est& est, std::span<double> out) {
   identified_row(est, out, i);
 }
 
-inline constexpr std::array<const char*, 10> chirp = {
-    "A", "omega0", "phi", "theta1", "theta2", "theta3", "delta", "settled", "w", "anchor"};
-/// The one flag column of chirp.
+/// The chirp's columns: the finite-time estimate's (A, omega0 and phi the refined ones once
+/// refined), then the refinement's flag, standard deviations and noise level (NaN unless refined).
+inline constexpr std::array<const char*, 15> chirp = {
+    "A", "omega0", "phi",     "theta1", "theta2",    "theta3", "delta",   "settled",
+    "w", "anchor", "refined", "A_sd",   "omega0_sd", "phi_sd", "noise_sd"};
+/// The flag columns of chirp.
 inline constexpr std::size_t chirp_settled = 7;
+inline constexpr std::size_t chirp_refined = 10;
 
 inline void chirp_row(const dremlib::chirp::Estimate<double>& e,
                       std::span<double, chirp.size()> out) {
@@ -206,6 +210,11 @@ inline void chirp_row(const dremlib::chirp::Estimate<double>& e,
   out[7] = e.settled ? 1.0 : 0.0;
   out[8] = e.w;
   out[9] = static_cast<double>(e.anchor);
+  out[10] = e.refined ? 1.0 : 0.0;
+  out[11] = e.A_sd;
+  out[12] = e.omega0_sd;
+  out[13] = e.phi_sd;
+  out[14] = e.noise_sd;
 }
 
 }  // namespace dremcli::columns

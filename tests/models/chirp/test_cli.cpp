@@ -63,7 +63,9 @@ TEST_F(CliChirp, estimates_the_paper_example_from_a_csv) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto lines = lines_of(r.out);
   ASSERT_EQ(lines.size(), 7u) << r.out;  // header, t = 1, 2, ..., 6
-  EXPECT_EQ(lines[0], "t,A,omega0,phi,theta1,theta2,theta3,delta,settled,w,anchor");
+  EXPECT_EQ(lines[0],
+            "t,A,omega0,phi,theta1,theta2,theta3,delta,settled,w,anchor,refined,A_sd,omega0_sd,"
+            "phi_sd,noise_sd");
   const auto first = numbers_of(lines[1]);
   EXPECT_EQ(first[0], 1.0);
   EXPECT_EQ(first[10], 1.0);  // anchor = t0 = the first t
@@ -75,6 +77,28 @@ TEST_F(CliChirp, estimates_the_paper_example_from_a_csv) {
   EXPECT_NEAR(std::remainder(last[3], 2 * std::numbers::pi), 0.0, 1e-9);
   EXPECT_EQ(last[8], 1.0);  // settled
   EXPECT_NEAR(last[6], 2.1 * 2.1, 1e-10);
+}
+
+// estimator.refine = "rls": the last row refined, A, omega0 and phi the refinement's (exact
+// without noise, beyond the finite-time estimate's 1.5e-10), the sd columns finite; NaN without.
+TEST_F(CliChirp, refine_rls_fills_the_refined_and_sd_columns) {
+  const std::string csv = paper_csv(1.0, 6.0);
+  const auto r = estimate(
+      csv, {"--set", "signal.n=3", "--set", "estimator.refine=\"rls\"", "--every", "10000"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto last = numbers_of(lines_of(r.out).back());
+  ASSERT_EQ(last.size(), 16u);
+  EXPECT_EQ(last[11], 1.0);  // refined
+  EXPECT_NEAR(last[1], 1.5, 1.5e-12);
+  EXPECT_NEAR(last[2], 2.1, 2.1e-12);
+  for (int i = 12; i < 16; ++i) EXPECT_TRUE(std::isfinite(last[static_cast<std::size_t>(i)])) << i;
+  const auto plain = estimate(csv, {"--set", "signal.n=3", "--every", "10000"});
+  const auto p = numbers_of(lines_of(plain.out).back());
+  EXPECT_EQ(p[11], 0.0);
+  EXPECT_TRUE(std::isnan(p[12]));
+  const auto bad = estimate(csv, {"--set", "signal.n=3", "--set", "estimator.refine=\"kalman\""});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("estimator.refine"), std::string::npos) << bad.err;
 }
 
 TEST_F(CliChirp, config_file_with_gains_per_element_and_without_decorrelation) {

@@ -1,5 +1,6 @@
 // The chirp estimator allocates nothing after construction: operator new is counted over
-// updates that include re-anchoring, decorrelation and rejected samples, float and double.
+// updates that include re-anchoring, decorrelation, the refinement and rejected samples, float
+// and double.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,9 +13,10 @@ using dremlib::test::g_allocations;
 namespace {
 
 template <typename S, typename T>
-void updates_do_not_allocate() {
+void updates_do_not_allocate(dremlib::Refine refine = dremlib::Refine::none) {
   dremlib::chirp::Config<S> cfg;
   cfg.reanchor = S(0.5);
+  cfg.refine = refine;
   dremlib::chirp::Estimator<S, T> est(cfg);
   const long before = g_allocations.load();
   for (int k = 0; k < 80000; ++k) {
@@ -22,16 +24,23 @@ void updates_do_not_allocate() {
     est.update({t, S(1.5 * std::sin(2.1 * std::pow(double(t), 3.0)))});
     if (k == 100) est.update({t, S(0)});  // rejected: time not increasing
   }
+  const bool refined = est.estimate().refined;  // the refinement's steps were among them
   est.reset();
   const long after = g_allocations.load();
   EXPECT_EQ(after - before, 0);
   EXPECT_GT(est.config().reanchor, S(0));
+  EXPECT_EQ(refined, refine == dremlib::Refine::rls);
 }
 
 TEST(ChirpNoAllocation, updates_reanchoring_and_decorrelation_allocate_nothing) {
   updates_do_not_allocate<double, double>();
   updates_do_not_allocate<float, float>();
   updates_do_not_allocate<float, double>();
+}
+
+TEST(ChirpNoAllocation, the_refinement_allocates_nothing) {
+  updates_do_not_allocate<double, double>(dremlib::Refine::rls);
+  updates_do_not_allocate<float, double>(dremlib::Refine::rls);
 }
 
 }  // namespace

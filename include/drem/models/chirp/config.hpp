@@ -11,6 +11,7 @@
 #include <cmath>
 
 #include "drem/common.hpp"
+#include "drem/estimator/refine.hpp"
 
 namespace dremlib::chirp {
 
@@ -55,6 +56,10 @@ struct Config {
   /// The flag `settled` is set once every w_i = exp(-gamma_i int Delta^2) (the share of the
   /// initial error still left, without noise) is at most settle_w; in (0, 1).
   S settle_w = S(1e-8);
+  /// What A, omega0 and phi report once settled (refinement.hpp): none, the finite-time estimate
+  /// throughout (the paper); rls, the least-squares fit of the signal model itself by recursive
+  /// Gauss-Newton, started from the settled estimate (with error bars and the noise level).
+  Refine refine = Refine::none;
 
   Problems validate() const {
     Problems p;

@@ -48,6 +48,13 @@
 // coordinates the gradient restarts with w = 1, so the reported w is the product of its w and the
 // w at every restart (exact for equal gains: all w_i are then equal).
 //
+// Refinement (Config::refine = Refine::rls; refinement.hpp): once w <= 1e-2, the least-squares
+// fit of the signal model y = A sin(w0 t^n + phi) itself, by recursive Gauss-Newton from the
+// finite-time estimate, after a warm-up that decides whether the start lies inside its basin.
+// While Estimate::refined, A, omega0 and phi are its estimate, with A_sd, omega0_sd, phi_sd and
+// noise_sd; theta, delta, w and settled stay the finite-time estimator's, so the certificate
+// keeps its meaning. Estimate::refine_status says when it did not start or lost lock.
+//
 // Estimate::status (estimator/sample_status.hpp): first for the first sample taken (the extension
 // starts, no gradient step), accepted, or out_of_range when the gradient refused a non-finite
 // Delta or Z. Rejected samples (state unchanged): t or y not finite, t < t0, t not greater than
@@ -60,6 +67,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <numbers>
 
@@ -67,6 +75,7 @@
 #include "drem/estimator/gradient.hpp"
 #include "drem/estimator/sample_status.hpp"
 #include "drem/models/chirp/config.hpp"
+#include "drem/models/chirp/refinement.hpp"
 #include "drem/models/chirp/regressor.hpp"
 #include "drem/regression/kreisselmeier.hpp"
 #include "drem/regression/mixing.hpp"
@@ -106,6 +115,16 @@ struct Estimate {
   std::size_t samples = 0;         ///< samples taken
   std::size_t reanchors = 0;       ///< anchor moves so far
   std::size_t decorrelations = 0;  ///< changes of coordinates by L^-1 so far
+  /// With Config::refine = rls (refinement.hpp): true while A, omega0 and phi are the
+  /// refinement's; its status and starts; the standard deviations of A, omega0, phi and the
+  /// noise's from its residuals (NaN unless refined).
+  bool refined = false;
+  RefineStatus refine_status = RefineStatus::off;
+  std::uint32_t refine_starts = 0;
+  S A_sd = std::numeric_limits<S>::quiet_NaN();
+  S omega0_sd = std::numeric_limits<S>::quiet_NaN();
+  S phi_sd = std::numeric_limits<S>::quiet_NaN();
+  S noise_sd = std::numeric_limits<S>::quiet_NaN();
 };
 
 template <Real S, Real Time = double>
@@ -147,6 +166,7 @@ class Estimator {
     est_.t = est_.anchor = Time(cfg_.t0);
     anchor_tau_ = std::pow(Time(cfg_.t0), Time(cfg_.n));
     anchor_scale_ = S(1);
+    refinement_.reset();
     recover();
   }
 
@@ -189,6 +209,7 @@ class Estimator {
       ++est_.reanchors;
     }
     recover();
+    if (cfg_.refine == Refine::rls) refine(s.y);
     return est_;
   }
 
@@ -315,6 +336,32 @@ class Estimator {
     est_.settled = est_.samples > 0 && est_.w <= cfg_.settle_w;
   }
 
+  // The refinement (refinement.hpp) on this sample: started from the settled estimate when not
+  // running, then its estimate published when it has one.
+  void refine(S y) {
+    const Time tau = anchor_tau_ + reg_.tau_since_anchor();
+    if (!refinement_.running() && est_.w <= ChirpRefinement<S, Time>::start_w) {
+      refinement_.start(est_.A, est_.omega0, Time(est_.omega0) * tau + Time(est_.phi), tau);
+    }
+    refinement_.update(tau, y);
+    est_.refine_status = refinement_.status();
+    est_.refine_starts = refinement_.starts();
+    est_.refined = refinement_.status() == RefineStatus::refined;
+    constexpr S nan = std::numeric_limits<S>::quiet_NaN();
+    if (!est_.refined) {
+      est_.A_sd = est_.omega0_sd = est_.phi_sd = est_.noise_sd = nan;
+      return;
+    }
+    est_.A = refinement_.A();
+    est_.omega0 = refinement_.omega0();
+    est_.phi = refinement_.phi();
+    const Vec3 sd = refinement_.sd();
+    est_.A_sd = sd(0);
+    est_.omega0_sd = sd(1);
+    est_.phi_sd = sd(2);
+    est_.noise_sd = refinement_.noise_sd();
+  }
+
   Config cfg_;
   Problems problems_;
   Regressor<S, Time> reg_;
@@ -328,6 +375,7 @@ class Estimator {
   Time anchor_tau_ = Time(1);
   S anchor_scale_ = S(1);
   bool started_ = false;
+  ChirpRefinement<S, Time> refinement_;
   Estimate est_;
 };
 
