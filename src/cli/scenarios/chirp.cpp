@@ -75,7 +75,8 @@ const std::vector<ConfigKey>& chirp_scenario_keys() {
 const std::vector<std::string> columns_list = {
     "y",           "A_true",   "A",           "omega0_true", "omega0",      "phi_true",
     "phi",         "phi_near", "theta1_true", "theta1",      "theta2_true", "theta2",
-    "theta3_true", "theta3",   "delta",       "w",           "settled",     "anchor"};
+    "theta3_true", "theta3",   "delta",       "w",           "settled",     "anchor",
+    "refined",     "A_sd",     "omega0_sd",   "phi_sd",      "noise_sd"};
 
 class ChirpScenario final : public Simulation {
  public:
@@ -165,7 +166,7 @@ class ChirpScenario final : public Simulation {
     dremlib::chirp::Estimator<double> est(cfg_);
     dremlib::sim::GaussianNoise noise(seed_);
     const long count = std::lround((t_end_ - t0_) * rate_) + 1;
-    double row[18];
+    double row[23];
     for (long k = 0; k < count; ++k) {
       const long double t = t0_ + static_cast<long double>(k) / rate_;
       double y = sig_.value(t);
@@ -195,6 +196,11 @@ class ChirpScenario final : public Simulation {
       row[15] = e.w;
       row[16] = e.settled ? 1.0 : 0.0;
       row[17] = e.anchor;
+      row[18] = e.refined ? 1.0 : 0.0;
+      row[19] = e.A_sd;
+      row[20] = e.omega0_sd;
+      row[21] = e.phi_sd;
+      row[22] = e.noise_sd;
       sink.row(static_cast<double>(t), row);
     }
   }

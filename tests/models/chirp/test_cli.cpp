@@ -220,6 +220,33 @@ TEST_F(CliChirp, simulate_with_noise_gives_the_cramer_rao_bound_in_the_summary) 
   }
 }
 
+// The refinement in the scenario: estimates.csv carries its columns, and the summary's final
+// errors (the refined estimate's) lie within 4 times the bound.
+TEST_F(CliChirp, simulate_with_the_refinement_reaches_the_bound_and_writes_its_columns) {
+  const std::string out = (dir / "out").string();
+  const auto r = run_drem({"simulate", "chirp", "-o", out, "--set", "signal.t_end=6", "--set",
+                           "noise.sd=0.015", "--set", "estimator.refine=\"rls\""},
+                          {.env = {{"DREM_PYTHON", "/nonexistent/python3"}}});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto lines = lines_of(dremtest::read_file(dir / "out" / "estimates.csv"));
+  ASSERT_GT(lines.size(), 2u);
+  EXPECT_NE(lines[0].find(",anchor,refined,A_sd,omega0_sd,phi_sd,noise_sd"), std::string::npos)
+      << lines[0];
+  const auto last = numbers_of(lines.back());
+  EXPECT_EQ(last[19], 1.0) << lines.back();    // refined
+  EXPECT_NEAR(last[23], 0.015, 0.015 * 0.05);  // noise_sd
+  const std::string summary = dremtest::read_file(dir / "out" / "summary.json");
+  for (const char* name : {"\"A\"", "\"omega0\"", "\"phi\""}) {
+    const auto at = summary.find(name);
+    ASSERT_NE(at, std::string::npos) << summary;
+    const double rel = std::stod(summary.substr(summary.find("\"rel_error\": ", at) + 13));
+    const double truth = std::stod(summary.substr(summary.find("\"true\": ", at) + 8));
+    const double crb = std::stod(summary.substr(summary.find("\"crb\": ", at) + 7));
+    const double abs_error = truth != 0 ? rel * std::abs(truth) : rel;  // phi: absolute
+    EXPECT_LT(abs_error, 4 * crb) << name << " in " << summary;
+  }
+}
+
 TEST_F(CliChirp, simulate_rejects_a_bad_scenario_key) {
   const auto r =
       run_drem({"simulate", "chirp", "-o", (dir / "out").string(), "--set", "signal.rate=-5"});
