@@ -30,13 +30,10 @@ BENCHMARK(run_model<dremlib::bench::PmsmUpdate<float, false, true>>)
     ->Name("pmsm_update_salient/float");
 BENCHMARK(run_model<dremlib::bench::ChirpUpdate<double>>)->Name("chirp_update/double");
 BENCHMARK(run_model<dremlib::bench::ChirpUpdate<float>>)->Name("chirp_update/float");
-BENCHMARK(run_model<dremlib::bench::ChirpUpdate<double, false>>)
+BENCHMARK(run_model<dremlib::bench::ChirpDefaultsUpdate<double>>)
     ->Name("chirp_update_defaults/double");
-BENCHMARK(run_model<dremlib::bench::ChirpUpdate<float, false>>)
+BENCHMARK(run_model<dremlib::bench::ChirpDefaultsUpdate<float>>)
     ->Name("chirp_update_defaults/float");
-BENCHMARK(run_model<dremlib::bench::ChirpRefinedUpdate<double>>)
-    ->Name("chirp_update_refined/double");
-BENCHMARK(run_model<dremlib::bench::ChirpRefinedUpdate<float>>)->Name("chirp_update_refined/float");
 BENCHMARK(run_model<dremlib::bench::TimevaryingUpdate<double>>)->Name("timevarying_update/double");
 BENCHMARK(run_model<dremlib::bench::TimevaryingUpdate<float>>)->Name("timevarying_update/float");
 BENCHMARK(run_model<dremlib::bench::TimevaryingUpdate<double, false>>)

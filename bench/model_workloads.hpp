@@ -15,7 +15,8 @@
 // growing for millions of samples without h losing its digits: the float workload restarts
 // (reset()) at each wrap instead, so one update in 5000 is a restart, which recomputes the filter
 // coefficients (about 10 % of its figure). The chirp with the paper's settings restarts at each
-// wrap too (ChirpUpdate).
+// wrap too (ChirpUpdate); the chirp's defaults, whose refinement fits the signal itself, run a
+// long noisy record as recorded instead (ChirpDefaultsUpdate).
 #pragma once
 
 #include <cmath>
@@ -180,14 +181,13 @@ class AxisUpdate {
 };
 
 /// chirp_update: the paper's example ([Korotina2020]: n = 3, A = 1.5, w0 = 2.1, from t0 = 1 s at
-/// 10 kHz) with the paper's settings in the paper's coordinates (the defaults' n, t0, a, gamma and
-/// prior; no decorrelation, no re-anchoring; the quadrature stays drem's 8 nodes, the paper
+/// 10 kHz) with the paper's settings in the paper's coordinates (Config::paper(): n, t0, a, gamma
+/// and prior; no decorrelation, no re-anchoring; the quadrature stays drem's 8 nodes, the paper
 /// being in continuous time); warm-up to 4 s, replay of [4, 8). Without re-anchoring the
 /// regressor grows with t, so this workload restarts at each wrap (reset(): the window's first
 /// sample becomes the anchor) and replays the window as recorded; one update in 40000 is a
-/// restart. Paper = false: the defaults (Config{}, what `drem estimate chirp` runs), whose
-/// re-anchoring keeps the regressor bounded, replayed with time going on.
-template <typename S, bool Paper = true>
+/// restart.
+template <typename S>
 class ChirpUpdate {
  public:
   using Estimator = chirp::Estimator<S, double>;
@@ -206,38 +206,33 @@ class ChirpUpdate {
     replay_ = Replay<typename Estimator::Sample>(std::move(window), 4.0);
   }
   void step() {
-    if constexpr (Paper) {
-      if (replay_.at_start()) est_.reset();
-      est_.update(replay_.next_as_recorded());
-    } else {
-      est_.update(replay_.next());
-    }
+    if (replay_.at_start()) est_.reset();
+    est_.update(replay_.next_as_recorded());
   }
   S value() const { return est_.estimate().A; }
 
  private:
   static typename Estimator::Config make_config() {
-    typename Estimator::Config c;  // the defaults, which `drem estimate chirp` uses
-    if (Paper) {
-      c.decorrelate = false;
-      c.reanchor = S(0);
-    }
+    auto c = Estimator::Config::paper();
+    c.decorrelate = false;
+    c.reanchor = S(0);
     return c;
   }
   Estimator est_;
   Replay<typename Estimator::Sample> replay_;
 };
 
-/// chirp_update_refined: the defaults with refine = rls on the paper's example with white noise
-/// of 1 % of A, at 10 kHz: warm-up to 4.5 s (the refinement runs from about 3.6 s), then the
-/// samples of [4.5, 14.5) s as recorded. The refinement fits the signal itself, so a replay with
-/// time moved on would lose its lock; at the end of the record the estimator restarts and runs
-/// the warm-up again inside the measured loop, once per 100000 updates (under 5 % of the figure).
+/// chirp_update_defaults: the defaults (Config{}, what `drem estimate chirp` runs: the normalised
+/// gain and the refinement on the signal model) on the paper's example with white noise of 1 % of
+/// A, at 10 kHz: warm-up to 4.5 s (the refinement running), then the samples of [4.5, 14.5) s as
+/// recorded. The refinement fits the signal itself, so a replay with time moved on would lose its
+/// lock; at the end of the record the estimator restarts and runs the warm-up again inside the
+/// measured loop, once per 100000 updates (under 5 % of the figure).
 template <typename S>
-class ChirpRefinedUpdate {
+class ChirpDefaultsUpdate {
  public:
   using Estimator = chirp::Estimator<S, double>;
-  ChirpRefinedUpdate() : est_(make_config()) {
+  ChirpDefaultsUpdate() {
     const sim::PowerLawChirp sig{};
     sim::GaussianNoise noise(1);
     for (long k = 0; k < 135001; ++k) {
@@ -254,11 +249,6 @@ class ChirpRefinedUpdate {
 
  private:
   static constexpr std::size_t warm_samples = 35000;
-  static typename Estimator::Config make_config() {
-    typename Estimator::Config c;
-    c.refine = Refine::rls;
-    return c;
-  }
   void warm_up() {
     est_.reset();
     for (k_ = 0; k_ < warm_samples; ++k_) est_.update(samples_[k_]);

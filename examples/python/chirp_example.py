@@ -13,7 +13,8 @@ n, A, omega0, phi = 3.0, 1.5, 2.1, 0.0
 t = 1.0 + np.arange(7001) / 1000.0
 y = A * np.sin(omega0 * t**n + phi)
 
-# Batch: the whole record in C++ (the paper's settings a = 0.5, gamma = 3.5 are the defaults).
+# Batch: the whole record in C++ (the defaults: only n is needed; preset="paper" for the paper's
+# settings a = 0.5, gamma = 3.5).
 res = drem.chirp.estimate(t, y, n=n)
 k = int(np.argmax(res.settled)) if res.settled.any() else None
 print(f"{res.samples} samples; settled at t = {res.t[k]:.3f} s" if k is not None else "not settled")

@@ -13,7 +13,8 @@ The C++ model ``dremlib::chirp`` (include/drem/models/chirp/, docs/chirp.md), re
 Options: the keys of ``drem estimate chirp --help``, from the command's own key table (exported by
 the extension as ``_drem.chirp.keys``), each keyword the last part of its key (``n`` for
 ``signal.n``, required; ``t0``, default the first sample's t; ``gamma``, one gain or three; ...);
-the table, with the defaults (the paper's, docs/chirp.md), ends this docstring.
+the table, with the defaults (drem's, the paper preset's beside; docs/chirp.md), ends this
+docstring.
 
 ``config=`` takes the TOML file ``drem estimate chirp --config`` reads (or a dict); keyword
 arguments override it. Output columns: t, A, omega0, phi, theta1, theta2, theta3, delta,

@@ -113,13 +113,14 @@ def test_result_is_named_columns_unpacks_as_tuple_and_to_dict():
         res.R
 
 
-def test_refine_rls_gives_the_refined_estimate_with_its_error_bars():
+def test_the_defaults_refine_with_error_bars_and_the_paper_preset_does_not():
     t, noisy = chirp_record(t_end=6.0, noise=0.015)
-    res = drem.chirp.estimate(t, noisy, n=N_EXP, refine="rls")
-    plain = drem.chirp.estimate(t, noisy, n=N_EXP)
-    assert res.refined[-1] and not plain.refined.any()
+    res = drem.chirp.estimate(t, noisy, n=N_EXP)  # the defaults refine
+    plain = drem.chirp.estimate(t, noisy, n=N_EXP, preset="paper")
+    unrefined = drem.chirp.estimate(t, noisy, n=N_EXP, refine="none")
+    assert res.refined[-1] and not plain.refined.any() and not unrefined.refined.any()
     assert np.isnan(plain.A_sd).all()
-    np.testing.assert_array_equal(res.theta1, plain.theta1)  # the finite-time estimate's
+    np.testing.assert_array_equal(res.theta1, unrefined.theta1)  # the finite-time estimate's
     assert abs(res.A[-1] - 1.5) < 4 * res.A_sd[-1] < 4e-3
     assert abs(res.noise_sd[-1] / 0.015 - 1) < 0.05
 

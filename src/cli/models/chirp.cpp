@@ -58,6 +58,15 @@ std::vector<Key<Cfg>> rows() {
        io::read_by_model<Cfg>("")},
       {"signal.t0", "number", "start of the data (> 0); earlier rows are rejected", "t0", "t0",
        io::read_by_model<Cfg>("first t")},
+      {"estimator.preset", "string",
+       "default (scale-free: the gain normalised by the peak of Delta, gamma 8, refine rls) or "
+       "paper ([Korotina2020]'s example: gamma 3.5 on the raw Delta, refine none); keys set "
+       "below override it",
+       "preset", "preset", io::read_by_model<Cfg>("\"default\"")},
+      {"estimator.normalized", "boolean",
+       "gain gamma (Delta / peak|Delta|)^2 (scale-free) instead of gamma Delta^2 (the paper's)",
+       "normalized", "normalized",
+       io::value<Cfg, bool>([](Cfg& c) -> bool& { return c.normalized; })},
       {"estimator.a", "number", "forgetting rate of the Kreisselmeier extension (eq. 13)", "a", "a",
        io::value<Cfg, double>([](Cfg& c) -> double& { return c.a; })},
       {"estimator.gamma", "number or array of 3 numbers", "gradient gains (eq. 15)", "gamma",
@@ -96,7 +105,8 @@ std::vector<Key<Cfg>> rows() {
 }  // namespace
 
 const KeyTable<Cfg>& table() {
-  static const KeyTable<Cfg> t(rows(), Cfg{}, {}, {{"estimator.theta0", "estimator.prior"}});
+  static const KeyTable<Cfg> t(rows(), Cfg{}, {{"paper", Cfg::paper()}},
+                               {{"estimator.theta0", "estimator.prior"}});
   return t;
 }
 
@@ -105,6 +115,15 @@ std::span<const ConfigKey> estimator_docs() {
 }
 
 void read_estimator(ConfigReader& config, Cfg& cfg) {
+  const std::string preset = config.get("estimator.preset", std::string("default"));
+  if (preset == "paper") {
+    const double n = cfg.n, t0 = cfg.t0;
+    cfg = Cfg::paper();
+    cfg.n = n;
+    cfg.t0 = t0;
+  } else if (preset != "default") {
+    config.fail("estimator.preset", "expected \"default\" or \"paper\", got \"" + preset + "\"");
+  }
   table().read(config, "", cfg);
 }
 

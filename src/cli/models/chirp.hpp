@@ -3,9 +3,9 @@
 // (scenarios/chirp.cpp, the [estimator] keys), `drem compare chirp --input` and the Python module
 // drem.chirp (python/src/chirp.cpp):
 //   [signal]     n (required), t0
-//   [estimator]  a, gamma (one number or three), prior (three numbers; theta0, its
-//                deprecated name), omega_min, nodes,
-//                reanchor, decorrelate, clock ("t" or "tau"), settle_w
+//   [estimator]  preset ("default" or "paper", applied first), normalized, a, gamma (one number
+//                or three), prior (three numbers; theta0, its deprecated name), omega_min, nodes,
+//                reanchor, decorrelate, clock ("t" or "tau"), refine ("none" or "rls"), settle_w
 // Each maps onto dremlib::chirp::Config (include/drem/models/chirp/config.hpp); its validate()
 // problems are reported under these dotted keys. Defined in models/chirp.cpp.
 #pragma once
@@ -27,7 +27,8 @@ const KeyTable<Cfg>& table();
 // The [estimator] keys' documentation (the scenario lists its own [signal] keys).
 std::span<const ConfigKey> estimator_docs();
 
-// Reads the [estimator] keys into cfg (signal.n and signal.t0 are the caller's).
+// Reads the [estimator] keys into cfg: the preset first (keeping cfg's n and t0, the caller's
+// signal.n and signal.t0), then every key given.
 void read_estimator(ConfigReader& config, Cfg& cfg);
 
 // Reports cfg.validate()'s problems under their dotted keys.

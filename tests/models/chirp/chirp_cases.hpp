@@ -14,6 +14,19 @@ namespace chirp_test {
 
 using dremlib::sim::PowerLawChirp;
 
+/// Under AddressSanitizer the statistical tests run fewer seeds and cases.
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+inline constexpr bool kSanitized = true;
+#else
+inline constexpr bool kSanitized = false;
+#endif
+#elif defined(__SANITIZE_ADDRESS__)
+inline constexpr bool kSanitized = true;
+#else
+inline constexpr bool kSanitized = false;
+#endif
+
 /// A sampled record: signal, rate, span, white noise (standard deviation as a share of A).
 struct Record {
   PowerLawChirp signal;
@@ -54,7 +67,7 @@ inline Record long_record() {
 /// Paper settings with n (and t0) of the record.
 template <typename S>
 dremlib::chirp::Config<S> config_for(const Record& r) {
-  dremlib::chirp::Config<S> c;
+  auto c = dremlib::chirp::Config<S>::paper();
   c.n = S(r.signal.n);
   c.t0 = S(r.t0);
   return c;

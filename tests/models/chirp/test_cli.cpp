@@ -79,8 +79,9 @@ TEST_F(CliChirp, estimates_the_paper_example_from_a_csv) {
   EXPECT_NEAR(last[6], 2.1 * 2.1, 1e-10);
 }
 
-// estimator.refine = "rls": the last row refined, A, omega0 and phi the refinement's (exact
-// without noise, beyond the finite-time estimate's 1.5e-10), the sd columns finite; NaN without.
+// estimator.refine = "rls" (the defaults' too): the last row refined, A, omega0 and phi the
+// refinement's (exact without noise, beyond the finite-time estimate's 1.5e-10), the sd columns
+// finite; NaN with the paper preset, which does not refine.
 TEST_F(CliChirp, refine_rls_fills_the_refined_and_sd_columns) {
   const std::string csv = paper_csv(1.0, 6.0);
   const auto r = estimate(
@@ -92,7 +93,8 @@ TEST_F(CliChirp, refine_rls_fills_the_refined_and_sd_columns) {
   EXPECT_NEAR(last[1], 1.5, 1.5e-12);
   EXPECT_NEAR(last[2], 2.1, 2.1e-12);
   for (int i = 12; i < 16; ++i) EXPECT_TRUE(std::isfinite(last[static_cast<std::size_t>(i)])) << i;
-  const auto plain = estimate(csv, {"--set", "signal.n=3", "--every", "10000"});
+  const auto plain = estimate(csv, {"--set", "signal.n=3", "--set", "estimator.preset=\"paper\"",
+                                    "--every", "10000"});
   const auto p = numbers_of(lines_of(plain.out).back());
   EXPECT_EQ(p[11], 0.0);
   EXPECT_TRUE(std::isnan(p[12]));

@@ -72,7 +72,7 @@ TEST(ChirpEstimator, paper_example_delta_grows_as_the_reference_says) {
 
 TEST(ChirpEstimator, non_integer_n_with_phase_at_2khz_within_1e_7_over_4_to_12_s) {
   const Record r = chirp_test::non_integer_case();
-  Config<double> cfg;  // defaults apart from n
+  auto cfg = Config<double>::paper();  // the paper's settings apart from n
   cfg.n = 2.5;
   Estimator<double> est(cfg);
   const auto m = chirp_test::max_errors(est, r, 4.0, 12.0);
@@ -91,7 +91,7 @@ TEST(ChirpEstimator, trapezoid_quadrature_lets_the_error_in_A_grow_to_1e_4_by_11
   // 2 kHz). The same drift here with nodes = 2 and the paper's coordinates: the error is the
   // quadrature's, (omega h)^2, not the estimator's.
   const Record r = chirp_test::non_integer_case();
-  Config<double> cfg;
+  auto cfg = Config<double>::paper();
   cfg.n = 2.5;
   cfg.nodes = 2;
   cfg.decorrelate = false;

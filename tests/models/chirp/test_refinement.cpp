@@ -16,17 +16,7 @@ namespace {
 namespace ch = dremlib::chirp;
 using chirp_test::Record;
 
-#if defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
-#elif defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
+using chirp_test::kSanitized;
 
 template <typename S, typename T = double>
 ch::Config<S> refined_config(const Record& r) {
@@ -48,8 +38,9 @@ TEST(ChirpRefinement, noise_free_paper_example_is_exact_and_better_than_the_fini
   const auto& e = refined.estimate();
   ASSERT_TRUE(e.refined) << ch::to_string(e.refine_status);
   EXPECT_EQ(e.refine_starts, 1u);
-  // Measured: 2.9e-14 and 9.6e-14 over [4, 8] s (the finite-time estimate's 1e-7 test bound).
-  EXPECT_LT(m.A, 1e-12);
+  std::printf("[ measured ] noise-free, paper settings refined, over [4, 8] s: A %.1e w0 %.1e\n",
+              m.A, m.omega0);
+  EXPECT_LT(m.A, 1e-12);  // the finite-time estimate's test bound there: 1e-7
   EXPECT_LT(m.omega0, 1e-12);
   const auto end = chirp_test::parameter_errors(e, r.signal);
   // phi at t = 0 carries w0's rounding times t^n: within 1e-11 w0 t^n.
@@ -69,7 +60,8 @@ TEST(ChirpRefinement, float_arithmetic_refines_to_float_rounding) {
   ch::Estimator<float> est(refined_config<float>(r));
   const auto m = chirp_test::max_errors(est, r, 4.0, 8.0);
   ASSERT_TRUE(est.estimate().refined);
-  EXPECT_LT(m.A, 1e-5);  // measured 4.5e-6: float's rounding of A and w0
+  std::printf("[ measured ] float, refined, over [4, 8] s: A %.1e w0 %.1e\n", m.A, m.omega0);
+  EXPECT_LT(m.A, 1e-5);  // float's rounding of A and w0
   EXPECT_LT(m.omega0, 1e-6);
 }
 

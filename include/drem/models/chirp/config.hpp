@@ -1,11 +1,16 @@
 // drem/models/chirp/config.hpp: settings of the [Korotina2020] estimator
 // (y = A sin(w0 t^n + phi)).
 //
-// Defaults are the paper's example ([Korotina2020], its simulation section): n = 3, t0 = 1,
-// a = 0.5 (eq. 13), gamma_1 = gamma_2 = gamma_3 = 3.5 (eq. 15), initial estimate
-// theta(t0) = (0, 0, 1) (the prior). The other keys are drem's: the quadrature order, re-anchoring
-// and decorrelation, the clock, the projection of eq. (12) and the threshold of the settled flag.
-// validate() reports every bad value; nothing is clamped.
+// Config{} is drem's default: scale-free, given only n (docs/chirp.md, "Defaults"): the gain
+// normalised by the running peak of Delta (normalized, gamma = 8: the certificate w then falls as
+// exp(-8 (t - t0)) whatever the amplitude and frequency, settled 2.3 s after t0), and the
+// refinement on the signal model (refine = rls), which makes the estimate exact to rounding
+// without noise and efficient with it. Config::paper() is the paper's example ([Korotina2020],
+// its simulation section): the raw gain gamma Delta^2 with gamma_1 = gamma_2 = gamma_3 = 3.5
+// (eq. 15), no refinement. Both: n = 3, t0 = 1, a = 0.5 (eq. 13), initial estimate
+// theta(t0) = (0, 0, 1) (the prior). The other keys are drem's: the quadrature order,
+// re-anchoring and decorrelation, the clock, the projection of eq. (12) and the threshold of the
+// settled flag. validate() reports every bad value; nothing is clamped.
 #pragma once
 
 #include <cmath>
@@ -33,8 +38,14 @@ struct Config {
   S t0 = S(1);
   /// Forgetting rate of the Kreisselmeier extension (eq. 13), > 0, per unit of `clock`.
   S a = S(0.5);
-  /// Gains of the gradient (eq. 15), each > 0, per unit of `clock`.
-  Vec3 gamma = Vec3::Constant(S(3.5));
+  /// Gains of the gradient (eq. 15), each > 0, per unit of `clock` (normalized: of the gain
+  /// gamma (Delta / peak|Delta|)^2; the paper's: of gamma Delta^2).
+  Vec3 gamma = Vec3::Constant(S(8));
+  /// A scale-free gain: the gradient's gain gamma (Delta / peak|Delta|)^2 with the running peak of
+  /// |Delta| (the core's GainScaling) instead of the paper's gamma Delta^2, whose size goes with
+  /// A^4 (Delta = det Psi grows with the square of the amplitude). Exact either way: only the
+  /// rate of convergence changes.
+  bool normalized = true;
   /// Clock of eq. (13) and (15). With Clock::tau the memory 1/a is a fixed stretch of tau, i.e.
   /// a fixed number of periods of the signal, however fast its frequency has grown.
   Clock clock = Clock::t;
@@ -59,7 +70,16 @@ struct Config {
   /// What A, omega0 and phi report once settled (refinement.hpp): none, the finite-time estimate
   /// throughout (the paper); rls, the least-squares fit of the signal model itself by recursive
   /// Gauss-Newton, started from the settled estimate (with error bars and the noise level).
-  Refine refine = Refine::none;
+  Refine refine = Refine::rls;
+
+  /// The paper's example: the raw gain gamma Delta^2 with gamma = 3.5, no refinement.
+  static Config paper() {
+    Config c;
+    c.normalized = false;
+    c.gamma = Vec3::Constant(S(3.5));
+    c.refine = Refine::none;
+    return c;
+  }
 
   Problems validate() const {
     Problems p;

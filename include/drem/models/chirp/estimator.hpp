@@ -150,6 +150,7 @@ class Estimator {
         ext_(problems_.ok() ? cfg.a : S(1), Hold::first_order) {
     gcfg_ = typename Gradient<S, 3>::Config(3);
     gcfg_.gamma = cfg.gamma;
+    gcfg_.scaling.normalized = cfg.normalized;
     reset();
   }
 

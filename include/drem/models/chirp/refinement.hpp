@@ -90,9 +90,18 @@ class ChirpRefinement {
   static constexpr S rereference_periods = S(8);
   /// The largest share of the signal's power the residual may keep (warm-up and lock).
   static constexpr S max_residual_share = S(0.25);
-  /// Warm-ups, each from the point the last one's step reached, over twice its span: the second
-  /// starts well inside the basin, so that its linearisation error is of the noise's order.
-  static constexpr int warmups = 3;
+  /// Warm-ups, each from the point the last one's step reached, over twice its span: at least
+  /// three, and up to six while the last step moved the phase (at the warm-up's end) by more than
+  /// significant_steps of its own noise standard deviation plus converged_phase_change, so that
+  /// the error the warm-ups leave is the noise's, not the linearisation's (Gauss-Newton converges
+  /// quadratically only near the fit; a start with A 45 % off moved the phase by 0.17, 0.08 and
+  /// 2.6e-3 rad in its first three).
+  static constexpr int min_warmups = 3;
+  static constexpr int max_warmups = 6;
+  static constexpr S significant_steps = S(10);
+  static constexpr S converged_phase_change = S(1e-7);
+  /// Each warm-up twice the last one's span, up to this many periods.
+  static constexpr S max_warmup_periods = S(2);
 
   void reset() { *this = ChirpRefinement{}; }
 
@@ -209,10 +218,15 @@ class ChirpRefinement {
       status_ = RefineStatus::failed;
       return;
     }
-    const Vec3 step = d.asDiagonal() * ldlt.solve(d.asDiagonal() * b_);
     const S span = S(tau - tau_r_);
+    if (warmups_done_ == 0) {  // the first: amplitude and phase alone, linearly
+      first_warmup(tau, span);
+      return;
+    }
+    const Vec3 step = d.asDiagonal() * ldlt.solve(d.asDiagonal() * b_);
     const S residual = ee_ - b_.dot(step);  // the linearised fit's residual after the step
-    const bool inside = std::abs(step(1)) * span + std::abs(step(2)) <= std::numbers::pi_v<S> / 4;
+    const S phase_change = std::abs(step(1)) * span + std::abs(step(2));
+    const bool inside = phase_change <= std::numbers::pi_v<S> / 4;
     if (!inside || !(residual <= max_residual_share * yy_) || !step.allFinite()) {
       status_ = RefineStatus::failed;
       return;
@@ -220,15 +234,21 @@ class ChirpRefinement {
     a_ += step(0);
     w_ += Time(step(1));
     phi_r_ += Time(step(2));
-    if (++warmups_done_ < warmups) {
-      // Again from the moved point, over twice the span.
+    // The step's phase change against the noise's share of it: its standard deviation from the
+    // warm-up's residual, sigma^2 = residual / (count - 3), and F^-1.
+    // The phase moved most at one end of the warm-up: by d_phi at its start, d_phi + span d_w0 at
+    // its end; each against its standard deviation from the residual and F^-1.
+    const Mat3 f_inv = d.asDiagonal() * ldlt.solve(Mat3(d.asDiagonal()));
+    const S noise_var = std::max(residual, S(0)) / S(count_ - 3);
+    const S var_end = f_inv(2, 2) + S(2) * span * f_inv(1, 2) + span * span * f_inv(1, 1);
+    const S significant =
+        significant_steps * std::sqrt(noise_var * std::max({f_inv(2, 2), var_end, S(0)}));
+    const S moved = std::max(std::abs(step(2)), std::abs(step(2) + span * step(1)));
+    ++warmups_done_;
+    if (warmups_done_ < min_warmups ||
+        (warmups_done_ < max_warmups && moved > significant + converged_phase_change)) {
       phi_r_ = wrap(phi_r_ + w_ * (tau - tau_r_));
-      tau_r_ = tau_start_ = tau;
-      f_.setZero();
-      b_.setZero();
-      ee_ = yy_ = S(0);
-      count_ = 0;
-      warmup_span_ *= S(2);
+      next_warmup(tau);
       return;
     }
 
@@ -240,6 +260,39 @@ class ChirpRefinement {
     y2_ = yy_ / S(count_);
     last_tau_ = tau;
     status_ = a_ > S(0) ? RefineStatus::refined : RefineStatus::failed;
+  }
+
+  // The first warm-up fits y = alpha sin psi0 + beta cos psi0 at the start's w0, linear in
+  // (alpha, beta): exact whatever the start's amplitude and phase, which Gauss-Newton in
+  // (A, w0, phi) would carry into its w0 step (the w0 and phi columns scale with A). From F and b
+  // of the linearisation at (A, w0, phi_r): sum s^2 = F00, sum s c = F02 / A, sum c^2 = F22 / A^2,
+  // sum s y = b0 + A F00, sum c y = b2 / A + F02.
+  void first_warmup(Time tau, S span) {
+    const S a = a_;
+    const S ss = f_(0, 0), sc = f_(0, 2) / a, cc = f_(2, 2) / (a * a);
+    const S sy = b_(0) + a * f_(0, 0), cy = b_(2) / a + f_(0, 2);
+    const S det = ss * cc - sc * sc;
+    const S alpha = (cc * sy - sc * cy) / det, beta = (ss * cy - sc * sy) / det;
+    const S residual = yy_ - alpha * sy - beta * cy;
+    if (!(det > S(1e-6) * ss * cc) || !std::isfinite(alpha) || !std::isfinite(beta) ||
+        !(residual <= max_residual_share * yy_)) {
+      status_ = RefineStatus::failed;
+      return;
+    }
+    a_ = std::sqrt(alpha * alpha + beta * beta);
+    phi_r_ = wrap(phi_r_ + Time(std::atan2(beta, alpha)) + w_ * Time(span));
+    ++warmups_done_;
+    next_warmup(tau);
+  }
+
+  // The next warm-up from the point reached, over twice the span (at most max_warmup_periods).
+  void next_warmup(Time tau) {
+    tau_r_ = tau_start_ = tau;
+    f_.setZero();
+    b_.setZero();
+    ee_ = yy_ = S(0);
+    count_ = 0;
+    warmup_span_ = std::min(S(2) * warmup_span_, max_warmup_periods);
   }
 
   void rereference(Time tau) {
