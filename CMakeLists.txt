@@ -83,11 +83,14 @@ if(DREM_BUILD_PYTHON)
   add_subdirectory(python)
 endif()
 
+# The benchmarks before the tests: their two units are the longest of the build (about 80 s of
+# CPU each), and ninja starts what comes first in the manifest first, so they compile beside the
+# tests instead of alone at the end.
+if(DREM_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
 if(DREM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
-endif()
-
-if(DREM_BUILD_BENCH)
-  add_subdirectory(bench)
 endif()

@@ -1,5 +1,5 @@
 find_package(benchmark REQUIRED)
-add_executable(drem_bench bench_core.cpp)
+add_executable(drem_bench bench_core.cpp bench_models.cpp)
 target_link_libraries(drem_bench PRIVATE drem::drem drem::sim drem_warnings benchmark::benchmark_main)
 set_target_properties(drem_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 

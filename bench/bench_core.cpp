@@ -1,4 +1,6 @@
-// Core benchmarks: one iteration is one update of a warmed-up estimator on recorded samples.
+// Core benchmarks: one iteration is one update of a warmed-up estimator on recorded samples. The
+// generic DREM loop, the PMSM and the core blocks here; the chirp, timevarying and mechanical
+// models in bench_models.cpp (two units, which the two cores of the test machine compile at once).
 #include <benchmark/benchmark.h>
 
 #include "model_workloads.hpp"
@@ -28,41 +30,6 @@ BENCHMARK(run_model<dremlib::bench::PmsmUpdate<double, false, true>>)
     ->Name("pmsm_update_salient/double");
 BENCHMARK(run_model<dremlib::bench::PmsmUpdate<float, false, true>>)
     ->Name("pmsm_update_salient/float");
-BENCHMARK(run_model<dremlib::bench::ChirpUpdate<double>>)->Name("chirp_update/double");
-BENCHMARK(run_model<dremlib::bench::ChirpUpdate<float>>)->Name("chirp_update/float");
-BENCHMARK(run_model<dremlib::bench::ChirpDefaultsUpdate<double>>)
-    ->Name("chirp_update_defaults/double");
-BENCHMARK(run_model<dremlib::bench::ChirpDefaultsUpdate<float>>)
-    ->Name("chirp_update_defaults/float");
-BENCHMARK(run_model<dremlib::bench::TimevaryingUpdate<double>>)->Name("timevarying_update/double");
-BENCHMARK(run_model<dremlib::bench::TimevaryingUpdate<float>>)->Name("timevarying_update/float");
-BENCHMARK(run_model<dremlib::bench::TimevaryingUpdate<double, false>>)
-    ->Name("timevarying_update_defaults/double");
-BENCHMARK(run_model<dremlib::bench::MechanicalUpdate<double>>)->Name("mechanical_update/double");
-BENCHMARK(run_model<dremlib::bench::MechanicalUpdate<double, false>>)
-    ->Name("mechanical_update_defaults/double");
-BENCHMARK(run_model<dremlib::bench::AxisUpdate<double, dremlib::mechanical::Friction::viscous>>)
-    ->Name("mechanical_update_viscous_axis/double");
-BENCHMARK(run_model<dremlib::bench::AxisUpdate<double, dremlib::mechanical::Friction::coulomb>>)
-    ->Name("mechanical_update_coulomb/double");
-BENCHMARK(run_model<dremlib::bench::AxisUpdate<double, dremlib::mechanical::Friction::asymmetric>>)
-    ->Name("mechanical_update_asymmetric/double");
-
-// Cost per sample against the length of the record already run (state.range(0) samples).
-template <typename S>
-void mechanical_after(benchmark::State& state) {
-  dremlib::bench::MechanicalAfter<S> w(state.range(0));
-  for (auto _ : state) {
-    w.step();
-    benchmark::DoNotOptimize(w.value());
-  }
-  state.SetItemsProcessed(state.iterations());
-}
-BENCHMARK(mechanical_after<double>)
-    ->Name("scaling/mechanical_update_after_samples/double")
-    ->Arg(1000)
-    ->Arg(100000)
-    ->Arg(10000000);
 
 template <typename S>
 void mix_q(benchmark::State& state) {

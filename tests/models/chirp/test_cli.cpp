@@ -93,8 +93,8 @@ TEST_F(CliChirp, refine_rls_fills_the_refined_and_sd_columns) {
   EXPECT_NEAR(last[1], 1.5, 1.5e-12);
   EXPECT_NEAR(last[2], 2.1, 2.1e-12);
   for (int i = 12; i < 16; ++i) EXPECT_TRUE(std::isfinite(last[static_cast<std::size_t>(i)])) << i;
-  const auto plain = estimate(csv, {"--set", "signal.n=3", "--set", "estimator.preset=\"paper\"",
-                                    "--every", "10000"});
+  const auto plain = estimate(
+      csv, {"--set", "signal.n=3", "--set", "estimator.preset=\"paper\"", "--every", "10000"});
   const auto p = numbers_of(lines_of(plain.out).back());
   EXPECT_EQ(p[11], 0.0);
   EXPECT_TRUE(std::isnan(p[12]));

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <vector>
 
+#include "chirp_cases.hpp"
 #include "drem/models/chirp/cramer_rao.hpp"
 #include "drem/sim/chirp.hpp"
 #include "drem/sim/noise.hpp"
@@ -63,7 +64,7 @@ TEST(ChirpCramerRao, the_least_squares_fit_over_400_seeds_reaches_the_bound) {
     t[k] = t0 + static_cast<double>(k) / rate;
     clean[k] = sig.value(t[k]);
   }
-  const int seeds = 400;
+  const int seeds = chirp_test::kSanitized ? 100 : 400;
   Eigen::Array3d sum_sq = Eigen::Array3d::Zero();
   for (int seed = 1; seed <= seeds; ++seed) {
     dremlib::sim::GaussianNoise noise(static_cast<std::uint64_t>(seed));
@@ -87,7 +88,7 @@ TEST(ChirpCramerRao, the_least_squares_fit_over_400_seeds_reaches_the_bound) {
   }
   const Eigen::Array3d rms = (sum_sq / seeds).sqrt();
   for (int i = 0; i < 3; ++i) {
-    EXPECT_NEAR(rms(i) / bound(i), 1.0, 0.15)
+    EXPECT_NEAR(rms(i) / bound(i), 1.0, chirp_test::kSanitized ? 0.3 : 0.15)
         << "parameter " << i << ": RMS " << rms(i) << " bound " << bound(i);
   }
 }

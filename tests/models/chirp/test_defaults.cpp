@@ -99,6 +99,8 @@ TEST(ChirpDefaults, under_white_noise_the_error_is_within_3_times_the_cramer_rao
   } cases[] = {{"paper 1 %", paper, 0.01}, {"paper 10 %", paper, 0.1}, {"fast 1 %", fast, 0.01},
                {"fast 10 %", fast, 0.1},   {"slow 1 %", slow, 0.01},   {"slow 10 %", slow, 0.1}};
   const int seeds = kSanitized ? 3 : 20;
+  // With 3 seeds an RMS is itself uncertain by about 40 %: the sanitized run checks the order only.
+  const double limit = kSanitized ? 6.0 : 3.0, slack = kSanitized ? 2.0 : 1.0;
   const char* names[3] = {"A", "omega0", "phi"};
   for (auto& c : cases) {
     if (kSanitized && std::string(c.name) != "paper 1 %") continue;
@@ -139,15 +141,15 @@ TEST(ChirpDefaults, under_white_noise_the_error_is_within_3_times_the_cramer_rao
         sd_ratio(2));
     EXPECT_EQ(refined, seeds) << c.name;
     for (int i = 0; i < 3; ++i) {
-      EXPECT_LT(ratio(i), 3.0) << c.name << " " << names[i];
-      EXPECT_GT(sd_ratio(i), 0.5) << c.name << " " << names[i];
-      EXPECT_LT(sd_ratio(i), 2.0) << c.name << " " << names[i];
+      EXPECT_LT(ratio(i), limit) << c.name << " " << names[i];
+      EXPECT_GT(sd_ratio(i), 0.5 / slack) << c.name << " " << names[i];
+      EXPECT_LT(sd_ratio(i), 2.0 * slack) << c.name << " " << names[i];
     }
     if (std::string(c.name) == "paper 1 %") {
       const Eigen::Array3d mid = (sq_mid / seeds).sqrt() / bound_mid;
       std::printf("[ measured ] %s at 5.5 s: RMS / bound %.2f %.2f %.2f\n", c.name, mid(0), mid(1),
                   mid(2));
-      for (int i = 0; i < 3; ++i) EXPECT_LT(mid(i), 3.0) << "at 5.5 s " << names[i];
+      for (int i = 0; i < 3; ++i) EXPECT_LT(mid(i), limit) << "at 5.5 s " << names[i];
     }
   }
 }

@@ -122,6 +122,8 @@ TEST(ChirpRefinement, at_1_percent_noise_the_error_is_within_3_times_the_cramer_
     Record r;
   } cases[] = {{"paper", paper}, {"A = 100", loud}, {"n = 2.5, 2 kHz", other}};
   const int seeds = kSanitized ? 4 : 20;
+  // With 4 seeds an RMS is itself uncertain by about 35 %: the sanitized run checks the order only.
+  const double limit = kSanitized ? 6.0 : 3.0, slack = kSanitized ? 2.0 : 1.0;
   const char* names[3] = {"A", "omega0", "phi"};
   for (auto& c : cases) {
     if (kSanitized && std::string(c.name) != "paper") continue;
@@ -137,9 +139,9 @@ TEST(ChirpRefinement, at_1_percent_noise_the_error_is_within_3_times_the_cramer_
         s.rms_sd(1) / s.rms(1), s.rms_sd(2) / s.rms(2), s.coverage, s.noise_ratio);
     EXPECT_EQ(s.refined, seeds) << c.name;
     for (int i = 0; i < 3; ++i) {
-      EXPECT_LT(ratio(i), 3.0) << c.name << " " << names[i];
-      EXPECT_GT(s.rms_sd(i), 0.5 * s.rms(i)) << c.name << " " << names[i];
-      EXPECT_LT(s.rms_sd(i), 2.0 * s.rms(i)) << c.name << " " << names[i];
+      EXPECT_LT(ratio(i), limit) << c.name << " " << names[i];
+      EXPECT_GT(s.rms_sd(i), 0.5 * s.rms(i) / slack) << c.name << " " << names[i];
+      EXPECT_LT(s.rms_sd(i), 2.0 * s.rms(i) * slack) << c.name << " " << names[i];
     }
     EXPECT_NEAR(s.noise_ratio, 1.0, 0.03) << c.name;
     if (paper_case) {
@@ -147,7 +149,7 @@ TEST(ChirpRefinement, at_1_percent_noise_the_error_is_within_3_times_the_cramer_
       std::printf("[ measured ] %s at 5.5 s: RMS / bound %.2f %.2f %.2f\n", c.name, at_mid(0),
                   at_mid(1), at_mid(2));
       EXPECT_EQ(mid.refined, seeds);
-      for (int i = 0; i < 3; ++i) EXPECT_LT(at_mid(i), 3.0) << "at 5.5 s " << names[i];
+      for (int i = 0; i < 3; ++i) EXPECT_LT(at_mid(i), limit) << "at 5.5 s " << names[i];
     }
   }
 }
