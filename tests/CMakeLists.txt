@@ -62,6 +62,10 @@ endfunction()
 # Every folder below tests/ owns its own CMakeLists.txt (consumer/ is a separate project that
 # core/ builds against an installed drem); the folder's name is the label of its tests.
 file(GLOB drem_test_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+# The reliability folder first: its units come among the longest, and ninja starts them in the
+# manifest's order, so that they do not compile alone at the end of the build.
+list(FILTER drem_test_dirs EXCLUDE REGEX "/reliability$")
+list(PREPEND drem_test_dirs ${CMAKE_CURRENT_SOURCE_DIR}/reliability)
 foreach(dir IN LISTS drem_test_dirs)
   get_filename_component(name ${dir} NAME)
   if(DREM_TEST_DIRS AND NOT name IN_LIST DREM_TEST_DIRS)
