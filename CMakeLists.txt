@@ -37,10 +37,10 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND DREM_GCC_LESS_GC)
 endif()
 
 # Warnings for the project's own targets (not exported to consumers), and the instances of the
-# friction, PMSM, timevarying and chirp models' update they share, compiled once (src/instances;
+# friction, PMSM and timevarying models' update they share, compiled once (src/instances;
 # docs/testing.md).
 add_library(drem_instances STATIC src/instances/mechanical.cpp src/instances/pmsm.cpp
-  src/instances/timevarying.cpp src/instances/chirp.cpp)
+  src/instances/timevarying.cpp)
 target_link_libraries(drem_instances PUBLIC drem::drem)
 target_compile_options(drem_instances PRIVATE -Wall -Wextra -Wpedantic)
 target_compile_definitions(drem_instances PUBLIC DREM_PREBUILT_INSTANCES)

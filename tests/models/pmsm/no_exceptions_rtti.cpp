@@ -1,13 +1,15 @@
-// Built with -fno-exceptions -fno-rtti: both models (the mechanical model with each friction
-// model, the PMSM surface and salient) instantiated for float and double and run on synthetic data;
-// exit code 0 when the mechanical estimates are right and the PMSM ones finite.
+// Built with -fno-exceptions -fno-rtti: both models (the mechanical model with each friction model
+// in float and double, the PMSM surface, paper and salient in float, the embedded target's type:
+// the same code whatever the scalar, and a double instance would double the unit's 60 s of
+// compile time) run on synthetic data; exit code 0 when the mechanical estimates are right and
+// the PMSM ones finite.
 #include <cmath>
 #include <cstdio>
 
 #include "drem/models/mechanical/mechanical.hpp"
 #include "drem/models/pmsm/pmsm.hpp"
 
-template <typename S>
+template <typename S, bool WithPmsm>
 int run() {
   dremlib::mechanical::Estimator<S> mech{dremlib::mechanical::Config<S>{}};
   dremlib::pmsm::Config<S> cfg;
@@ -29,18 +31,23 @@ int run() {
                                      S(std::sin(4 * th)),
                                      S(std::sin(30 * t)),
                                      S(std::cos(30 * t))};
-    pmsm.update(s);
-    paper.update(s);
-    salient.update(s);
+    if constexpr (WithPmsm) {
+      pmsm.update(s);
+      paper.update(s);
+      salient.update(s);
+    }
   }
   const auto& e = mech.estimate();
   const double err = std::abs(double(e.j) / j - 1) + std::abs(double(e.f) / f - 1) +
                      std::abs(double(e.tau_L) / tau - 1);
-  const bool finite =
-      std::isfinite(double(pmsm.estimate().R)) && std::isfinite(double(pmsm.estimate().j)) &&
-      std::isfinite(double(salient.estimate().L_d)) && std::isfinite(double(salient.estimate().j));
-  std::printf("%s: mechanical relative error %g, pmsm finite %d\n",
-              sizeof(S) == 4 ? "float" : "double", err, finite ? 1 : 0);
+  const bool finite = !WithPmsm || (std::isfinite(double(pmsm.estimate().R)) &&
+                                    std::isfinite(double(pmsm.estimate().j)) &&
+                                    std::isfinite(double(salient.estimate().L_d)) &&
+                                    std::isfinite(double(salient.estimate().j)));
+  std::printf("%s: mechanical relative error %g%s\n", sizeof(S) == 4 ? "float" : "double", err,
+              !WithPmsm ? ""
+              : finite  ? ", pmsm finite"
+                        : ", pmsm not finite");
   return (e.converged && err < 1e-3 && finite) ? 0 : 1;
 }
 
@@ -69,7 +76,7 @@ int run_friction(dremlib::mechanical::Friction fr) {
 
 int main() {
   using dremlib::mechanical::Friction;
-  return run<float>() | run<double>() | run_friction<float>(Friction::coulomb) |
+  return run<float, true>() | run<double, false>() | run_friction<float>(Friction::coulomb) |
          run_friction<double>(Friction::coulomb) | run_friction<float>(Friction::asymmetric) |
          run_friction<double>(Friction::asymmetric);
 }

@@ -380,12 +380,4 @@ class Estimator {
   Estimate est_;
 };
 
-// The project's own build compiles the common instances once (src/instances/chirp.cpp), as it does
-// the other models' (docs/testing.md).
-#if defined(DREM_PREBUILT_INSTANCES) && defined(__cpp_exceptions)
-extern template class Estimator<double, double>;
-extern template class Estimator<float, double>;
-extern template class Estimator<float, float>;
-#endif
-
 }  // namespace dremlib::chirp
