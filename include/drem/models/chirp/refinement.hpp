@@ -165,7 +165,7 @@ class ChirpRefinement {
     p_ = S(0.5) * (p_ + p_.transpose()).eval();
     noise_sum_ += e * e / sk;
     ++noise_count_;
-    // Lock: residual against signal power, averaged over about warmup_periods periods.
+    // Lock: residual against signal power, averaged over about lock_periods periods.
     const S step = S(tau - last_tau_);
     last_tau_ = tau;
     const S keep = std::exp(-step / (lock_periods * period));
@@ -252,7 +252,7 @@ class ChirpRefinement {
       return;
     }
 
-    p_ = d.asDiagonal() * ldlt.solve(Mat3(d.asDiagonal()));
+    p_ = f_inv;  // P = F^-1, already formed for the test above
     p_ = S(0.5) * (p_ + p_.transpose()).eval();
     noise_sum_ = std::max(residual, S(0));
     noise_count_ = count_ > 3 ? count_ - 3 : 0;
