@@ -42,99 +42,81 @@
 
 namespace dremlib {
 
+/// The score's long-run variance B from the blocks' scores (the part of BlockCovariance that
+/// does not depend on how a block's equations are kept; DremStage's blocks are plain sums): each
+/// block adds its score g_b and information dM_b; certified blocks give B_c = sum g_b g_b^T (with
+/// Bartlett-weighted lags) and K_c, the others K_r; B = B_c + kappa K_r.
 template <Real S, int Q, int MaxQ = Q>
-class BlockCovariance {
+class ScoreVariance {
  public:
   using Square = Matrix<S, Q, Q, MaxQ, MaxQ>;
   using Vec = Vector<S, Q, MaxQ>;
   static constexpr int max_lags = 8;
 
-  BlockCovariance() = default;
-  /// u unknowns, blocks of `block_time` [s] (> 0), the extension's forgetting rate a >= 0.
-  /// `lags` earlier blocks' scores enter with Bartlett weights 1 - j / (lags + 1) (0 <= lags <=
-  /// max_lags).
-  BlockCovariance(int u, S block_time, S forgetting, int lags = 0)
-      : u_(u),
-        lags_(lags),
-        block_time_(block_time),
-        forgetting_(forgetting),
-        block_(u, forgetting) {
-    DREM_ASSERT(u >= 0 && block_time > S(0) && forgetting >= S(0));
-    DREM_ASSERT(lags >= 0 && lags <= max_lags);
+  ScoreVariance() = default;
+  /// u unknowns; `lags` earlier blocks' scores enter with Bartlett weights 1 - j / (lags + 1)
+  /// (0 <= lags <= max_lags).
+  ScoreVariance(int u, int lags) : u_(u), lags_(lags) {
+    DREM_ASSERT(u >= 0 && lags >= 0 && lags <= max_lags);
     for (auto& g : past_) g.setZero(u);
     b_.setZero(u, u);
     k_post_.setZero(u, u);
     k_rest_.setZero(u, u);
-    f_.setIdentity(u, u);
     tmp_.setZero(u, u);
     g_.setZero(u);
     reset();
   }
 
   void reset() {
-    block_.reset();
     b_.setZero();
     k_post_.setZero();
     k_rest_.setZero();
-    elapsed_ = S(0);
     blocks_ = 0;
     start_certified_ = false;
     valid_past_ = 0;
   }
 
-  /// Folds the sample's stacked regression into the open block (the extension's step, the same
-  /// generator, rows and h); true when the block is complete with it (close() is then due).
-  template <typename Gen, typename DP, typename DY>
-  bool step(const Gen& gen, const Eigen::MatrixBase<DP>& phi, const Eigen::MatrixBase<DY>& y, S h) {
-    block_.step(gen, phi, y, h);
-    elapsed_ += h;
-    return elapsed_ >= block_time_;
+  /// The sums so far carried to the newest block's end along the generator: A <- F^T A F,
+  /// g <- F^T g, F = exp(-G T) (before add(); not needed for a constant generator).
+  void carry(const Square& f) {
+    carry(b_, f);
+    carry(k_post_, f);
+    carry(k_rest_, f);
+    for (int j = 0; j < valid_past_; ++j) {
+      g_.noalias() = f.transpose() * past_[j];
+      past_[j] = g_;
+    }
   }
 
-  /// Closes the open block at the estimate theta of this sample (the least-squares solution);
-  /// `certified`: whether that estimate is certified now. The block's score counts only when it
-  /// was certified over the whole block; its information enters the rest otherwise.
-  template <typename Gen, typename DT>
-  void close(const Gen& gen, const Eigen::MatrixBase<DT>& theta, bool certified) {
-    const S d = forgetting_ > S(0) ? std::exp(-forgetting_ * elapsed_) : S(1);
+  /// Adds a block of score `score` and information `dm`; d = e^(-a T), the extension's weight
+  /// over the block; `certified`: whether the estimate is certified at the block's end. The score
+  /// counts only when it was certified over the whole block; its information enters the rest
+  /// otherwise.
+  /// Returns whether the block's score entered.
+  bool add(const Vec& score, const Square& dm, S d, bool certified) {
     const S d2 = d * d;
-    if (!gen.is_constant()) {  // the sums so far carried to the block's end
-      gen.transition(-elapsed_, f_);
-      carry(b_);
-      carry(k_post_);
-      carry(k_rest_);
-      for (int j = 0; j < valid_past_; ++j) {
-        g_.noalias() = f_.transpose() * past_[j];
-        past_[j] = g_;
-      }
-    }
-    const auto& r = block_.r();
-    g_ = block_.zeta();
-    g_.noalias() -= r * theta;
-    const Vec score = r.transpose() * g_;  // dN - dM theta, without forming dM
-    tmp_.noalias() = r.transpose() * r;    // dM
     b_ *= d2;
     k_post_ *= d2;
     k_rest_ *= d2;
     for (int j = 0; j < valid_past_; ++j) past_[j] *= d;
-    if (certified && start_certified_ && score.allFinite() && tmp_.allFinite()) {
+    const bool counted = certified && start_certified_ && score.allFinite() && dm.allFinite();
+    if (counted) {
       b_.noalias() += score * score.transpose();
       for (int j = 0; j < std::min(valid_past_, lags_); ++j) {
         const S w = S(1) - S(j + 1) / S(lags_ + 1);
         b_.noalias() += w * (score * past_[j].transpose() + past_[j] * score.transpose());
       }
-      k_post_ += tmp_;
+      k_post_ += dm;
       ++blocks_;
       for (int j = std::min(valid_past_, max_lags - 1); j > 0; --j) past_[j] = past_[j - 1];
       past_[0] = score;
       valid_past_ = std::min(valid_past_ + 1, max_lags);
     } else {
-      if (tmp_.allFinite()) k_rest_ += tmp_;
+      if (dm.allFinite()) k_rest_ += dm;
       valid_past_ = 0;
     }
-    block_.reset();
     start_certified_ = certified;
-    elapsed_ = S(0);
+    return counted;
   }
 
   /// Blocks whose score entered the estimate.
@@ -152,35 +134,109 @@ class BlockCovariance {
     }
     return count > 0 ? sum / S(count) : std::numeric_limits<S>::quiet_NaN();
   }
+  /// B = B_c + kappa (K_r + open) into `out`, `open` the information not yet in a block; false
+  /// (and `out` untouched) before `min_blocks` certified blocks.
+  template <typename DO, typename DM>
+  bool score_variance(Eigen::MatrixBase<DO>& out, const Eigen::MatrixBase<DM>& open,
+                      int min_blocks = 2) const {
+    const S k = kappa(min_blocks);
+    if (!std::isfinite(k)) return false;
+    out = b_ + k * k_rest_;
+    out.noalias() += k * open;
+    return true;
+  }
+
+ private:
+  void carry(Square& a, const Square& f) {
+    tmp_.noalias() = a * f;
+    a.noalias() = f.transpose() * tmp_;
+  }
+
+  int u_ = 0, lags_ = 0;
+  Vec past_[max_lags];  // the last certified blocks' scores, newest first
+  int valid_past_ = 0;
+  Square b_, k_post_, k_rest_, tmp_;
+  Vec g_;
+  int blocks_ = 0;
+  bool start_certified_ = false;
+};
+
+/// Error bars of the least-squares solution of the square-root extension along a generator: the
+/// blocks' equations kept as R_b theta = zeta_b, their scores into a ScoreVariance.
+template <Real S, int Q, int MaxQ = Q>
+class BlockCovariance {
+ public:
+  using Square = Matrix<S, Q, Q, MaxQ, MaxQ>;
+  using Vec = Vector<S, Q, MaxQ>;
+  static constexpr int max_lags = ScoreVariance<S, Q, MaxQ>::max_lags;
+
+  BlockCovariance() = default;
+  /// u unknowns, blocks of `block_time` [s] (> 0), the extension's forgetting rate a >= 0.
+  /// `lags` earlier blocks' scores enter with Bartlett weights 1 - j / (lags + 1) (0 <= lags <=
+  /// max_lags).
+  BlockCovariance(int u, S block_time, S forgetting, int lags = 0)
+      : block_time_(block_time), forgetting_(forgetting), scores_(u, lags), block_(u, forgetting) {
+    DREM_ASSERT(u >= 0 && block_time > S(0) && forgetting >= S(0));
+    f_.setIdentity(u, u);
+    dm_.setZero(u, u);
+    g_.setZero(u);
+    reset();
+  }
+
+  void reset() {
+    block_.reset();
+    scores_.reset();
+    elapsed_ = S(0);
+  }
+
+  /// Folds the sample's stacked regression into the open block (the extension's step, the same
+  /// generator, rows and h); true when the block is complete with it (close() is then due).
+  template <typename Gen, typename DP, typename DY>
+  bool step(const Gen& gen, const Eigen::MatrixBase<DP>& phi, const Eigen::MatrixBase<DY>& y, S h) {
+    block_.step(gen, phi, y, h);
+    elapsed_ += h;
+    return elapsed_ >= block_time_;
+  }
+
+  /// Closes the open block at the estimate theta of this sample (the least-squares solution);
+  /// `certified`: whether that estimate is certified now.
+  template <typename Gen, typename DT>
+  void close(const Gen& gen, const Eigen::MatrixBase<DT>& theta, bool certified) {
+    const S d = forgetting_ > S(0) ? std::exp(-forgetting_ * elapsed_) : S(1);
+    if (!gen.is_constant()) {  // the sums so far carried to the block's end
+      gen.transition(-elapsed_, f_);
+      scores_.carry(f_);
+    }
+    const auto& r = block_.r();
+    g_ = block_.zeta();
+    g_.noalias() -= r * theta;
+    const Vec score = r.transpose() * g_;  // dN - dM theta, without forming dM
+    dm_.noalias() = r.transpose() * r;     // dM
+    scores_.add(score, dm_, d, certified);
+    block_.reset();
+    elapsed_ = S(0);
+  }
+
+  /// Blocks whose score entered the estimate.
+  int blocks() const { return scores_.blocks(); }
+  /// kappa [unit of Y^2 s]: NaN before `min_blocks` certified blocks.
+  S kappa(int min_blocks = 2) const { return scores_.kappa(min_blocks); }
   /// The score's variance B = B_c + kappa K_r of the whole record into `out` (K_r: the
   /// information of the blocks not certified throughout and of the open block, with squared
   /// weights); false (and `out` untouched) before `min_blocks` certified blocks.
   template <typename DO>
   bool score_variance(Eigen::MatrixBase<DO>& out, int min_blocks = 2) const {
-    const S k = kappa(min_blocks);
-    if (!std::isfinite(k)) return false;
-    out = b_ + k * k_rest_;
-    out.noalias() += k * block_.r().transpose() * block_.r();
-    return true;
+    return scores_.score_variance(out, block_.r().transpose() * block_.r(), min_blocks);
   }
   S block_time() const { return block_time_; }
 
  private:
-  void carry(Square& a) {
-    tmp_.noalias() = a * f_;
-    a.noalias() = f_.transpose() * tmp_;
-  }
-
-  int u_ = 0, lags_ = 0;
   S block_time_ = S(1), forgetting_ = S(0);
-  Vec past_[max_lags];  // the last certified blocks' scores, newest first
-  int valid_past_ = 0;
+  ScoreVariance<S, Q, MaxQ> scores_;
   SquareRootKreisselmeier<S, Q, MaxQ> block_;  // the open block's equations
-  Square b_, k_post_, k_rest_, f_, tmp_;
+  Square f_, dm_;
   Vec g_;
   S elapsed_ = S(0);
-  int blocks_ = 0;
-  bool start_certified_ = false;
 };
 
 }  // namespace dremlib

@@ -28,12 +28,14 @@
 
 #include <cmath>
 #include <concepts>
+#include <limits>
 #include <optional>
 
 #include <Eigen/Cholesky>
 
 #include "drem/assert.hpp"
 #include "drem/common.hpp"
+#include "drem/estimator/block_covariance.hpp"
 #include "drem/estimator/extension.hpp"
 #include "drem/estimator/finite_time.hpp"
 #include "drem/estimator/refine.hpp"
@@ -72,9 +74,19 @@ struct DremSettings {
   /// the default: on the noise-free PMSM drives rls leaves stage 1 3.8e-5 off in float against
   /// 9e-6, and 3.7e-5 against 3e-5 on the 10 Ohm motor in double; docs/pmsm.md).
   Refine refine = Refine::none;
+  /// Error bars of the estimate (DremStage::covariance, residual_power; the accumulated extension
+  /// only): the residuals cut into blocks of sd_block [s] (0: sd_block_time_constants / the
+  /// slowest filter constant, the model's), each block's score entering with sd_lags earlier
+  /// ones (estimator/block_covariance.hpp). Off (the default: a model that reports them turns
+  /// them on): no per-sample cost.
+  bool error_bars = false;
+  S sd_block = S(0);
+  S sd_block_time_constants = S(1);
+  int sd_lags = 8;
 
   /// Problems named by field: "mu", "start", "settle_time_constants", "extension", "forgetting",
-  /// "gamma", "rho", "peak_decay", "prior".
+  /// "gamma", "rho", "peak_decay", "prior", "refine", "sd_block", "sd_block_time_constants",
+  /// "sd_lags".
   Problems validate() const {
     Problems p;
     p.check(!(std::isfinite(mu) && mu > S(0)), "mu", "must be finite and > 0");
@@ -97,6 +109,12 @@ struct DremSettings {
               "rls is the least squares of the accumulated extension: it needs extension = "
               "kreisselmeier (or refine = none)");
     }
+    p.check(!(std::isfinite(sd_block) && sd_block >= S(0)), "sd_block",
+            "must be finite and >= 0 [s] (0: automatic)");
+    p.check(!(std::isfinite(sd_block_time_constants) && sd_block_time_constants > S(0)),
+            "sd_block_time_constants", "must be finite and > 0");
+    p.check(sd_lags < 0 || sd_lags > ScoreVariance<S, Q>::max_lags, "sd_lags",
+            "must lie in 0 .. 8");
     return p;
   }
 
@@ -116,6 +134,10 @@ struct DremSettings {
     s.scaling = scaling;
     s.prior = prior2;
     s.refine = refine;
+    s.error_bars = error_bars;
+    s.sd_block = sd_block;
+    s.sd_block_time_constants = sd_block_time_constants;
+    s.sd_lags = sd_lags;
     return s;
   }
 
@@ -123,6 +145,11 @@ struct DremSettings {
   S start_time(S slowest) const {
     if (start) return *start;
     return slowest > S(0) ? settle_time_constants / slowest : S(0);
+  }
+  /// The error bars' block length [s] for a bank whose slowest pole is `slowest` [rad/s].
+  S block_time(S slowest) const {
+    if (sd_block > S(0)) return sd_block;
+    return slowest > S(0) ? sd_block_time_constants / slowest : S(0);
   }
 
   FiniteTimeConfig<S, Q> finite_time() const {
@@ -192,13 +219,19 @@ class DremStage {
 
   DremStage() = default;
   /// Settings that validate() accepts (the model that builds the stage has checked them).
-  explicit DremStage(const DremSettings<S, Q>& s)
+  /// `slowest`: the slowest filter constant of the bank [rad/s] (the error bars' automatic
+  /// block length).
+  explicit DremStage(const DremSettings<S, Q>& s, S slowest = S(0))
       : extension_(s.extension),
         equilibrated_(s.equilibrated),
         kreisselmeier_(s.forgetting, Hold::first_order),
         ft_(s.finite_time()),
         refine_(s.refine == Refine::rls && s.extension == Extension::kreisselmeier) {
     DREM_ASSERT(s.validate().ok());
+    block_time_ = s.block_time(slowest);
+    bars_ = s.error_bars && s.extension == Extension::kreisselmeier && block_time_ > S(0);
+    forgetting_ = s.forgetting;
+    scores_ = ScoreVariance<S, Q>(Q, s.sd_lags);
     reset();
   }
 
@@ -210,6 +243,14 @@ class DremStage {
     z_.setZero();
     skipped_ = 0;
     refined_ = false;
+    scores_.reset();
+    open_m_.setZero();
+    m_start_.setZero();
+    open_score_.setZero();
+    open_power_.setZero();
+    power_.setZero();
+    open_time_ = power_time_ = elapsed_ = S(0);
+    open_samples_ = power_samples_ = 0;
   }
 
   /// The regression of the first sample (the extension starts from zero).
@@ -242,6 +283,7 @@ class DremStage {
       ls_ = z_ / delta_;  // M^-1 N, the least squares of every sample so far
       refined_ = ls_.allFinite();
     }
+    if (bars_) fold(phi, y, h);
     return ok;
   }
 
@@ -261,7 +303,85 @@ class DremStage {
   long skipped() const { return skipped_; }
   const FiniteTime<S, Q>& estimator() const { return ft_; }
 
+  /// The covariance M^-1 B M^-1 of the least-squares solution M^-1 N (which theta() is once
+  /// refined, and which the finite-time estimate follows within a few 1/gamma under the
+  /// normalised gain), B the score's variance from the blocks of residuals during which the
+  /// estimate was certified (block_covariance.hpp), into `out`; false (out untouched) with
+  /// error_bars off or before two certified blocks. It describes spread, not bias: an error in a
+  /// regressor or in the model shifts the estimate by what no residual shows. O(Q^3), on demand.
+  bool covariance(Matrix<double, Q, Q>& out) const {
+    Square b;
+    const S d = forgetting_ > S(0) ? std::exp(-forgetting_ * elapsed_) : S(1);
+    if (!bars_ || !scores_.score_variance(b, Square(m_ - d * m_start_))) return false;
+    const Inflation<Q> inf = inflation(m_);
+    for (int i = 0; i < Q; ++i) {
+      if (!(inf.d(i) > 0.0)) return false;
+    }
+    // M^-1 = D (D M D)^-1 D
+    const Matrix<double, Q, Q> m_inv = inf.d.asDiagonal() * inf.inverse * inf.d.asDiagonal();
+    if (!m_inv.allFinite()) return false;
+    out = m_inv * b.template cast<double>() * m_inv;
+    return out.allFinite();
+  }
+  /// The mean square residual of row i (of the stacked rows), sum h e_i^2 / sum h over the
+  /// certified blocks' samples with data (NaN before any): e = Y - Phi theta at each sample's
+  /// estimate.
+  S residual_power(int i) const {
+    if (!(power_time_ > S(0)) || i < 0 || i >= MaxRows) return std::numeric_limits<S>::quiet_NaN();
+    return power_(i) / power_time_;
+  }
+  /// The mean step h of the samples behind residual_power() (NaN before any).
+  S residual_step() const {
+    if (power_samples_ == 0) return std::numeric_limits<S>::quiet_NaN();
+    return power_time_ / S(power_samples_);
+  }
+  /// Whether the error bars are kept (DremSettings::error_bars with the accumulated extension).
+  bool error_bars_on() const { return bars_; }
+  /// Certified blocks whose scores entered covariance().
+  int certified_blocks() const { return scores_.blocks(); }
+
  private:
+  // The error bars' per-sample part: each row's residual e_i = Y_i - Phi_i theta at the newest
+  // estimate, the open block's score sum h Phi^T e and squared residuals (samples without data,
+  // all rows zero, add nothing but time). At the block's end the score and the block's
+  // information dM = M - e^(-a T) M_start (from the extension's own M) enter the ScoreVariance.
+  // Written out over the r x Q entries: Eigen's products over the dynamic-row stack cost several
+  // times more at these sizes.
+  template <typename DP, typename DY>
+  void fold(const Eigen::MatrixBase<DP>& phi, const Eigen::MatrixBase<DY>& y, S h) {
+    const Eigen::Index r = phi.rows();
+    const Theta& th = theta();
+    bool data = false;
+    for (Eigen::Index i = 0; i < r; ++i) {
+      S e = y(i);
+      for (int j = 0; j < Q; ++j) {
+        e -= phi(i, j) * th(j);
+        data = data || phi(i, j) != S(0);
+      }
+      open_power_(i) += h * e * e;
+      const S he = h * e;
+      for (int j = 0; j < Q; ++j) open_score_(j) += phi(i, j) * he;
+    }
+    if (data) {
+      open_time_ += h;
+      ++open_samples_;
+    }
+    elapsed_ += h;
+    if (elapsed_ < block_time_) return;
+    const S d = forgetting_ > S(0) ? std::exp(-forgetting_ * elapsed_) : S(1);
+    open_m_ = m_ - d * m_start_;
+    if (scores_.add(open_score_, open_m_, d, ft_.converged())) {
+      power_ += open_power_;
+      power_time_ += open_time_;
+      power_samples_ += open_samples_;
+    }
+    m_start_ = m_;
+    open_score_.setZero();
+    open_power_.setZero();
+    open_time_ = elapsed_ = S(0);
+    open_samples_ = 0;
+  }
+
   template <typename DP, typename DY>
   void form(const Eigen::MatrixBase<DP>& phi, const Eigen::MatrixBase<DY>& y) {
     const auto sq = normal_equations(phi, y);
@@ -287,6 +407,14 @@ class DremStage {
   // stacks start at the data's alignment, and the tests hold float results to their rounding).
   Theta ls_ = Theta::Zero();
   bool refine_ = false, refined_ = false;
+  bool bars_ = false;
+  S block_time_ = S(0), forgetting_ = S(0), elapsed_ = S(0);
+  ScoreVariance<S, Q> scores_;
+  Square open_m_ = Square::Zero(), m_start_ = Square::Zero();  // the block's dM; M at its start
+  Theta open_score_ = Theta::Zero();
+  Vector<S, MaxRows> open_power_ = Vector<S, MaxRows>::Zero(), power_ = Vector<S, MaxRows>::Zero();
+  S open_time_ = S(0), power_time_ = S(0);
+  long open_samples_ = 0, power_samples_ = 0;
 };
 
 static_assert(StackedRegressionEstimator<DremStage<double, 4>>);
