@@ -91,7 +91,9 @@ def test_batch_and_streaming_equal_cli_output_to_1e_12(tmp_path, drem_exe, recor
     for k in range(t.size):
         e = est.update(t[k], theta[k], T[k])
         if k % 997 == 0 or k == t.size - 1:
-            assert tuple(e) == tuple(res[c][k] for c in res.columns)
+            # the sd columns are NaN before certification: equal as arrays, NaN to NaN
+            np.testing.assert_array_equal(np.array(tuple(e), dtype=float),
+                                          [res[c][k] for c in res.columns])
 
 
 def test_config_file_equals_cli_with_the_same_file(tmp_path, drem_exe, record):
@@ -115,7 +117,8 @@ def test_config_file_equals_cli_with_the_same_file(tmp_path, drem_exe, record):
 def test_coulomb_model_finds_the_axis_within_1_percent(record):
     t, theta, T = record
     res = drem.mechanical.estimate(t, theta, T, friction="coulomb")
-    assert res.columns == ("t", "j", "f", "f_c", "tau_L", "w", "converged", "j_identified",
+    assert res.columns == ("t", "j", "f", "f_c", "tau_L", "w", "converged", "refined", "j_sd",
+                           "f_sd", "f_c_sd", "tau_L_sd", "noise_sd", "fit", "j_identified",
                            "f_identified", "f_c_identified", "tau_L_identified")
     for name, truth in [("j", J), ("f", F), ("f_c", F_C), ("tau_L", TAU_L)]:
         assert res[name][-1] == pytest.approx(truth, rel=0.01), name
@@ -130,7 +133,8 @@ def test_friction_defaults_to_coulomb_unless_config_names_another(record):
     default = drem.mechanical.estimate(t[:n], theta[:n], T[:n])
     assert default.options["friction"] == "coulomb" and default.columns == drem.mechanical.columns
     viscous = drem.mechanical.estimate(t[:n], theta[:n], T[:n], config={"friction": "viscous"})
-    assert viscous.columns == ("t", "j", "f", "tau_L", "w", "converged")
+    assert viscous.columns == ("t", "j", "f", "tau_L", "w", "converged", "refined", "j_sd", "f_sd",
+                               "tau_L_sd", "noise_sd", "fit")
     over = drem.mechanical.estimate(t[:n], theta[:n], T[:n], "asymmetric",
                                     config={"friction": "viscous"})
     assert over.columns[:6] == ("t", "j", "f_pos", "f_neg", "f_c", "tau_L")
@@ -208,4 +212,5 @@ def test_rejected_sample_names_the_row_and_leaves_the_state():
         est.update(t[30], np.inf, T[30])
     for k in range(30, 50):
         e = est.update(t[k], theta[k], T[k])
-    assert tuple(e) == tuple(whole[c][-1] for c in whole.columns)
+    np.testing.assert_array_equal(np.array(tuple(e), dtype=float),
+                                  [whole[c][-1] for c in whole.columns])

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdio>
 #include <span>
 #include <string>
 #include <vector>
@@ -61,13 +62,18 @@ inline std::vector<std::string> pmsm_columns(dremlib::mechanical::Friction f, bo
   return c;
 }
 
-/// The mechanical columns for its friction model: stage2_parameters(f), w, converged, and for
-/// the coulomb and asymmetric models NAME_identified for each parameter (docs/mechanical.md).
+/// The mechanical columns for its friction model: stage2_parameters(f), w, converged, refined,
+/// NAME_sd for each parameter, noise_sd (of the torque), fit, and for the coulomb and asymmetric
+/// models NAME_identified for each parameter (docs/mechanical.md).
 inline std::vector<std::string> mechanical_columns(dremlib::mechanical::Friction f) {
   std::vector<std::string> c = stage2_parameters(f);
   const std::size_t parameters = c.size();
   c.emplace_back("w");
   c.emplace_back("converged");
+  c.emplace_back("refined");
+  for (std::size_t p = 0; p < parameters; ++p) c.push_back(c[p] + "_sd");
+  c.emplace_back("noise_sd");
+  c.emplace_back("fit");
   if (f != dremlib::mechanical::Friction::viscous) {
     for (std::size_t p = 0; p < parameters; ++p) c.push_back(c[p] + "_identified");
   }
@@ -93,6 +99,24 @@ std::string not_determined(const std::vector<std::string>& names,
          " (columns NAME_identified; docs/mechanical.md)";
 }
 
+/// The warning for a mechanical model that does not explain the data (empty when it does, or
+/// when the residual is below dremlib::mechanical::fit_floor of the torque).
+template <typename Bars>
+std::string poor_fit(const Bars& b) {
+  if (!(b.fit > dremlib::mechanical::poor_fit &&
+        b.relative_noise > dremlib::mechanical::fit_floor)) {
+    return {};
+  }
+  char buf[320];
+  std::snprintf(buf, sizeof buf,
+                "the model does not explain the data: the residual is %.3g times the torque's own "
+                "noise (fit %.3g; noise_sd %.3g, %.0f %% of the torque). A friction law it lacks "
+                "(friction = \"coulomb\" or \"asymmetric\"), a load that changes or noise on "
+                "the angle; the estimates are biased by what it misses (docs/mechanical.md)",
+                double(b.fit), double(b.fit), double(b.noise_sd), 100.0 * double(b.relative_noise));
+  return buf;
+}
+
 /// The warning for a salient motor's stage-1 parameters that the record did not determine (empty
 /// when all are; id: pmsm::Estimator::stage1_identified()).
 inline std::string stage1_not_determined(const std::array<bool, 4>& id) {
@@ -112,11 +136,13 @@ inline std::string stage1_not_determined(const std::array<bool, 4>& id) {
 
 /// Whether a pmsm or mechanical column is a flag (written as 1.0 or 0.0).
 inline bool is_flag(const std::string& name) {
-  return name == "converged" || name.ends_with("_converged") || name.ends_with("_identified");
+  return name == "converged" || name == "refined" || name.ends_with("_converged") ||
+         name.ends_with("_identified");
 }
 
 /// Writes stage2_parameters(f) of an estimate (fields j, f, f_pos, f_neg, f_c, tau_L: the
-/// mechanical model's or the pmsm model's) from out[i] on; returns the index after them.
+/// mechanical model's or the pmsm model's, or their standard deviations,
+/// dremlib::mechanical::ErrorBars) from out[i] on; returns the index after them.
 template <typename Estimate>
 std::size_t parameters_row(const Estimate& e, dremlib::mechanical::Friction f,
                            std::span<double> out, std::size_t i) {
@@ -186,6 +212,11 @@ void mechanical_row(const Est& est, std::span<double> out) {
   std::size_t i = parameters_row(e, est.friction(), out, 0);
   out[i++] = e.w;
   out[i++] = e.converged ? 1.0 : 0.0;
+  out[i++] = e.refined ? 1.0 : 0.0;
+  const auto bars = est.error_bars();
+  i = parameters_row(bars, est.friction(), out, i);
+  out[i++] = bars.noise_sd;
+  out[i++] = bars.fit;
   identified_row(est, out, i);
 }
 

@@ -124,10 +124,14 @@ class Mechanical final : public Model {
   }
 
   std::vector<std::string> finish() const override {
-    if (est_.friction() == dremlib::mechanical::Friction::viscous) return {};
-    std::string w = columns::not_determined(names_, est_.identified(), est_.estimate());
-    if (w.empty()) return {};
-    return {w};
+    std::vector<std::string> out;
+    if (est_.friction() != dremlib::mechanical::Friction::viscous) {
+      std::string w = columns::not_determined(names_, est_.identified(), est_.estimate());
+      if (!w.empty()) out.push_back(std::move(w));
+    }
+    std::string fit = columns::poor_fit(est_.error_bars());
+    if (!fit.empty()) out.push_back(std::move(fit));
+    return out;
   }
 
  private:

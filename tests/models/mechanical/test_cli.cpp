@@ -65,8 +65,8 @@ TEST(MechanicalCli, coulomb_columns_and_the_library_numbers) {
   const auto out = lines(r.out);
   ASSERT_GT(out.size(), 10000u);
   EXPECT_EQ(out[0],
-            "t,j,f,f_c,tau_L,w,converged,j_identified,f_identified,f_c_identified,"
-            "tau_L_identified");
+            "t,j,f,f_c,tau_L,w,converged,refined,j_sd,f_sd,f_c_sd,tau_L_sd,noise_sd,fit,"
+            "j_identified,f_identified,f_c_identified,tau_L_identified");
   // The library on the same samples.
   dremlib::mechanical::Config<double> cfg;
   cfg.friction = dremlib::mechanical::Friction::coulomb;
@@ -82,7 +82,13 @@ TEST(MechanicalCli, coulomb_columns_and_the_library_numbers) {
   EXPECT_NEAR(last[3], e.f_c, 1e-12 * std::abs(e.f_c));
   EXPECT_NEAR(last[1] / 2e-4, 1.0, 0.01);
   EXPECT_NEAR(last[3] / 0.02, 1.0, 0.01);
-  for (int k = 7; k < 11; ++k) EXPECT_EQ(last[std::size_t(k)], 1.0) << k;
+  for (int k = 14; k < 18; ++k) EXPECT_EQ(last[std::size_t(k)], 1.0) << k;
+  // The error bars are the library's, and finite once the estimate has been certified.
+  const auto bars = est.error_bars();
+  EXPECT_NEAR(last[8], bars.j, 1e-12 * bars.j);
+  EXPECT_NEAR(last[11], bars.tau_L, 1e-12 * bars.tau_L);
+  EXPECT_NEAR(last[12], bars.noise_sd, 1e-12 * bars.noise_sd);
+  EXPECT_GT(last[8], 0.0);
   EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
 }
 
@@ -92,15 +98,16 @@ TEST(MechanicalCli, asymmetric_columns) {
                RunOptions{.stdin_data = axis_log(dremlib::sim::reversing_torque, 2.0)});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(lines(r.out)[0],
-            "t,j,f_pos,f_neg,f_c,tau_L,w,converged,j_identified,f_pos_identified,"
-            "f_neg_identified,f_c_identified,tau_L_identified");
+            "t,j,f_pos,f_neg,f_c,tau_L,w,converged,refined,j_sd,f_pos_sd,f_neg_sd,f_c_sd,"
+            "tau_L_sd,noise_sd,fit,j_identified,f_pos_identified,f_neg_identified,"
+            "f_c_identified,tau_L_identified");
 }
 
-TEST(MechanicalCli, viscous_columns_are_unchanged) {
+TEST(MechanicalCli, viscous_columns_have_no_identified_flags) {
   const auto r = run_drem({"estimate", "mechanical", "--input", "-"},
                           RunOptions{.stdin_data = axis_log(dremlib::sim::reversing_torque, 1.0)});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(lines(r.out)[0], "t,j,f,tau_L,w,converged");
+  EXPECT_EQ(lines(r.out)[0], "t,j,f,tau_L,w,converged,refined,j_sd,f_sd,tau_L_sd,noise_sd,fit");
 }
 
 TEST(MechanicalCli, one_way_record_warns_that_f_c_and_tau_L_are_not_determined) {
@@ -112,9 +119,27 @@ TEST(MechanicalCli, one_way_record_warns_that_f_c_and_tau_L_are_not_determined) 
             std::string::npos)
       << r.err;
   const auto last = numbers(lines(r.out).back());
-  EXPECT_EQ(last[9], 0.0);   // f_c_identified
-  EXPECT_EQ(last[10], 0.0);  // tau_L_identified
-  EXPECT_EQ(last[7], 1.0);   // j_identified
+  EXPECT_EQ(last[16], 0.0);  // f_c_identified
+  EXPECT_EQ(last[17], 0.0);  // tau_L_identified
+  EXPECT_EQ(last[14], 1.0);  // j_identified
+  // A parameter the data do not determine has no error bar (the ridge that holds f_c at its
+  // prior is not information about it); j and f have theirs.
+  EXPECT_TRUE(std::isnan(last[10])) << "f_c_sd";
+  EXPECT_TRUE(std::isnan(last[11])) << "tau_L_sd";
+  EXPECT_GT(last[8], 0.0) << "j_sd";
+  EXPECT_GT(last[9], 0.0) << "f_sd";
+}
+
+// The viscous model on an axis with Coulomb friction: converged, f 47 % high, and a warning that
+// the model does not explain the data; the coulomb model on the same record fits (above).
+TEST(MechanicalCli, viscous_model_on_a_coulomb_axis_warns_that_it_does_not_fit) {
+  const auto r = run_drem({"estimate", "mechanical", "--input", "-", "--set", "preset=\"default\""},
+                          RunOptions{.stdin_data = axis_log(dremlib::sim::reversing_torque, 10.0)});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: the model does not explain the data"), std::string::npos) << r.err;
+  const auto last = numbers(lines(r.out).back());
+  EXPECT_EQ(last[5], 1.0);                             // converged
+  EXPECT_GT(last[11], dremlib::mechanical::poor_fit);  // fit
 }
 
 // examples/mechanical/linear_axis.toml on a position in mm (steps beyond pi) and a force in N.
@@ -208,10 +233,31 @@ Table simulate(const TempDir& dir, std::vector<std::string> sets) {
 TEST(MechanicalScenario, writes_the_samples_the_truth_and_the_estimates) {
   TempDir dir;
   const Table t = simulate(dir, {"duration=2"});
-  EXPECT_EQ(t.header, (std::vector<std::string>{"t", "theta", "torque", "omega", "true_j", "true_f",
-                                                "true_f_c", "true_tau_L", "j", "f", "f_c", "tau_L",
-                                                "w", "converged", "j_identified", "f_identified",
-                                                "f_c_identified", "tau_L_identified"}));
+  EXPECT_EQ(t.header, (std::vector<std::string>{"t",
+                                                "theta",
+                                                "torque",
+                                                "omega",
+                                                "true_j",
+                                                "true_f",
+                                                "true_f_c",
+                                                "true_tau_L",
+                                                "j",
+                                                "f",
+                                                "f_c",
+                                                "tau_L",
+                                                "w",
+                                                "converged",
+                                                "refined",
+                                                "j_sd",
+                                                "f_sd",
+                                                "f_c_sd",
+                                                "tau_L_sd",
+                                                "noise_sd",
+                                                "fit",
+                                                "j_identified",
+                                                "f_identified",
+                                                "f_c_identified",
+                                                "tau_L_identified"}));
   ASSERT_EQ(t.rows.size(), 2001u);
   EXPECT_EQ(t.rows.back()[0], 2.0);
   const std::string json = read_file(dir / "out" / "summary.json");

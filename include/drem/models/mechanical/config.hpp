@@ -57,8 +57,9 @@ struct Config {
   Hold theta_hold = Hold::first_order;
   Hold torque_hold = Hold::first_order;
   /// Start, scaling, extension and the finite-time estimator; prior (j, f, tau_L) (f is the
-  /// prior of f_pos and f_neg too, and f_c's prior is 0).
-  DremSettings<S> drem;
+  /// prior of f_pos and f_neg too, and f_c's prior is 0); error bars on (FrictionEstimator::
+  /// error_bars).
+  DremSettings<S> drem = with_error_bars();
   Friction friction = Friction::viscous;
   /// The angle may arrive wrapped to [0, 2 pi) (an encoder): a step beyond pi is taken as a wrap.
   /// false for a linear axis (a position that never wraps): every step is taken as it is.
@@ -96,6 +97,12 @@ struct Config {
     Config c;
     c.betas = {S(20), S(40), S(80)};
     return c;
+  }
+
+  static DremSettings<S> with_error_bars() {
+    DremSettings<S> d;
+    d.error_bars = true;
+    return d;
   }
 
   /// Problems named by field: "betas", "theta_hold", "torque_hold", and the back end's as

@@ -104,7 +104,38 @@ struct Estimate {
   bool guarded = false;      ///< this sample had zero weight (near a reversal or standing)
   long reversals = 0;        ///< reversals detected so far
   long guarded_samples = 0;  ///< samples of the active phase given zero weight so far
+  /// theta is the extension's least-squares solution (DremSettings::refine = rls, converged).
+  bool refined = false;
 };
+
+/// The error bars of an Estimate (FrictionEstimator::error_bars(), on demand): the standard
+/// deviation of each of its fields of the same name, and noise_sd, the standard deviation of
+/// white torque noise that explains the residuals (noise on the angle included, as the torque
+/// noise that would leave the same residual). NaN before the estimate has been certified over two
+/// error-bar blocks, or with the instantaneous extension. They describe spread, not bias
+/// (DremStage::covariance).
+template <Real S>
+struct ErrorBars {
+  static constexpr S nan = std::numeric_limits<S>::quiet_NaN();
+  S j = nan, f = nan, f_pos = nan, f_neg = nan, f_c = nan, tau_L = nan;
+  S noise_sd = nan;
+  /// noise_sd against the torque's own sample-to-sample noise, sqrt(mean (T_k - 2 T_(k-1) +
+  /// T_(k-2))^2 / 6) over the certified samples (white noise of sd sigma gives 6 sigma^2; a
+  /// torque smooth at the sample rate adds nothing): about 1 where the residual is the torque's
+  /// white noise, above where the model leaves what that noise does not explain (a friction law
+  /// it lacks, a load that changes, noise on the angle) or the noise is not white.
+  S fit = nan;
+  /// noise_sd against the RMS torque over the same samples (the residual's share of the signal).
+  S relative_noise = nan;
+};
+
+/// The fit above which the model is said not to explain the data (drem estimate's warning), and
+/// the share of the torque below which a residual is left alone: on exact data the sampled
+/// regression's own error and the coulomb model's reversals leave up to 2 % of it (4.7 % with
+/// noise of 1 % of the torque), which a torque without noise makes a large fit
+/// (docs/mechanical.md).
+inline constexpr double poor_fit = 2.0;
+inline constexpr double fit_floor = 0.1;
 
 /// Whether the data determine each parameter, in the model's order (first parameter_count()).
 using Identified = std::array<bool, 5>;
@@ -144,7 +175,7 @@ class FrictionEstimator {
     holds[2] = cfg_.torque_hold;
     if constexpr (F != Friction::viscous) holds[sign_ch] = Hold::zero_order;
     for (int b = 0; b < k_; ++b) chain_[b] = Chain(cfg_.betas[b], holds);
-    drem_ = Stage(stage_settings());
+    drem_ = Stage(stage_settings(), cfg_.betas.smallest());
     start_after_ = cfg_.drem.start_time(cfg_.betas.smallest());
     guard_time_ = Time(cfg_.reversal_guard / cfg_.betas.smallest());
     S fastest = cfg_.betas[0];
@@ -163,6 +194,9 @@ class FrictionEstimator {
     guard_until_ = -std::numeric_limits<Time>::infinity();
     first_direction_ = 0;
     seen_pos_ = seen_neg_ = false;
+    torques_ = 0;
+    roughness_ = torque_power_ = 0.0;
+    roughness_count_ = 0;
     clock_.reset();
     est_ = Estimate{};
     if (!problems_.ok()) {
@@ -197,6 +231,70 @@ class FrictionEstimator {
   /// Seconds after the origin (first sample) at which data start to enter.
   S start_after() const { return start_after_; }
   const Stage& drem() const { return drem_; }
+
+  /// The error bars of the newest estimate: the stage's covariance of the unknowns mapped to the
+  /// parameters (f of the asymmetric model the mean of f_pos and f_neg; tau_L = the constant
+  /// column's unknown - f_c sigma_0); noise_sd from each filter row's mean square residual, which
+  /// white torque noise of variance sigma^2 sampled every h leaves as sigma^2 h / (4 beta^3)
+  /// (the energy of 1/(p+beta)^2's impulse response t e^(-beta t), for beta h << 1), divided by
+  /// mu^2. O(Q^3): for a caller that reads them, not for every sample.
+  ErrorBars<S> error_bars() const {
+    ErrorBars<S> out;
+    if (!problems_.ok()) return out;
+    Matrix<double, Q, Q> c;
+    if (drem_.covariance(c)) {
+      auto sd = [](double v) { return v >= 0.0 ? S(std::sqrt(v)) : ErrorBars<S>::nan; };
+      out.j = sd(c(0, 0));
+      if constexpr (F == Friction::asymmetric) {
+        out.f_pos = sd(c(1, 1));
+        out.f_neg = sd(c(2, 2));
+        out.f = sd(0.25 * (c(1, 1) + c(2, 2) + 2.0 * c(1, 2)));
+      } else {
+        out.f = out.f_pos = out.f_neg = sd(c(1, 1));
+      }
+      constexpr int k = Q - 1;
+      if constexpr (F != Friction::viscous) {
+        const double s0 = double(first_direction_);
+        out.f_c = sd(c(k - 1, k - 1));
+        out.tau_L = sd(c(k, k) + s0 * s0 * c(k - 1, k - 1) - 2.0 * s0 * c(k, k - 1));
+      } else {
+        out.tau_L = sd(c(k, k));
+      }
+      // A parameter the data do not determine has none: the ridge that holds it at its prior is
+      // not information about it.
+      if constexpr (F != Friction::viscous) {
+        const Identified id = identified();
+        if (!id[0]) out.j = ErrorBars<S>::nan;
+        if (!id[1]) out.f_pos = ErrorBars<S>::nan;
+        if (!id[Q - 2]) out.f_c = ErrorBars<S>::nan;
+        if (!id[Q - 1]) out.tau_L = ErrorBars<S>::nan;
+        if constexpr (F == Friction::asymmetric) {
+          if (!id[2]) out.f_neg = ErrorBars<S>::nan;
+          if (!id[1] || !id[2]) out.f = ErrorBars<S>::nan;
+        } else {
+          out.f = out.f_neg = out.f_pos;
+        }
+      }
+    }
+    const double h = double(drem_.residual_step());
+    const double mu = double(cfg_.drem.mu);
+    double sum = 0.0;
+    for (int b = 0; b < k_; ++b) {
+      const double beta = double(cfg_.betas[b]);
+      sum += double(drem_.residual_power(b)) * 4.0 * beta * beta * beta / h;
+    }
+    const double var = sum / (double(k_) * mu * mu);
+    if (std::isfinite(var) && var >= 0.0) {
+      out.noise_sd = S(std::sqrt(var));
+      if (roughness_count_ > 0 && roughness_ > 0.0) {
+        out.fit = S(std::sqrt(var / (roughness_ / (6.0 * double(roughness_count_)))));
+      }
+      if (roughness_count_ > 0 && torque_power_ > 0.0) {
+        out.relative_noise = S(std::sqrt(var / (torque_power_ / double(roughness_count_))));
+      }
+    }
+    return out;
+  }
 
   /// Which parameters the data so far determine: each needs its regressor not collinear with the
   /// others in the extension's M (variance inflation below max_inflation), and motion of the kind
@@ -240,6 +338,8 @@ class FrictionEstimator {
 
   void start(const Sample& s) {
     started_ = true;
+    torque1_ = s.torque;
+    torques_ = 1;
     t_prev_ = s.t;
     raw_prev_ = s.theta;
     if (!deferred_) origin_ = s.t;
@@ -292,6 +392,19 @@ class FrictionEstimator {
       chain_[b].shift(0, d);
       if constexpr (F == Friction::asymmetric) chain_[b].shift(pos_ch, dpos);
     }
+  }
+
+  // The torque's second difference into ErrorBars::fit's sums, over the certified samples.
+  void roughness(S torque) {
+    if (torques_ >= 2 && drem_.converged() && !est_.guarded) {
+      const double d2 = double(torque) - 2.0 * double(torque1_) + double(torque2_);
+      roughness_ += d2 * d2;
+      torque_power_ += double(torque) * double(torque);
+      ++roughness_count_;
+    }
+    torque2_ = torque1_;
+    torque1_ = torque;
+    torques_ = std::min(torques_ + 1, 2);
   }
 
   const Estimate& reject(SampleStatus why) {
@@ -402,6 +515,7 @@ class FrictionEstimator {
     est_.active = active(t);
     est_.converged = drem_.converged();
     est_.skipped = drem_.skipped();
+    est_.refined = drem_.refined();
     if constexpr (F != Friction::viscous) est_.direction = direction_.direction();
   }
 
@@ -426,6 +540,11 @@ class FrictionEstimator {
   bool deferred_ = false;
   bool seen_pos_ = false, seen_neg_ = false;
   int first_direction_ = 0;  // sigma_0: the direction of the first move (0 before it)
+  // The torque's second differences over the certified samples (ErrorBars::fit).
+  S torque1_ = S(0), torque2_ = S(0);
+  int torques_ = 0;
+  double roughness_ = 0.0, torque_power_ = 0.0;
+  long roughness_count_ = 0;
 };
 
 // Out of the class, so that an explicit instantiation declaration (the end of this header) keeps
@@ -466,6 +585,7 @@ auto FrictionEstimator<S, MaxBetas, F, Time>::update(const Sample& s, S h_given)
   t_prev_ = s.t;
   form_rows(s.t);
   const bool stepped = drem_.step(phi_, psi_, h);
+  if (drem_.error_bars_on()) roughness(s.torque);
   publish(s.t, stepped ? SampleStatus::accepted : SampleStatus::out_of_range);
   return est_;
 }
@@ -533,6 +653,10 @@ class Estimator {
   int parameters() const { return parameter_count(friction()); }
   Identified identified() const {
     return visit([](const auto& m) { return m.identified(); });
+  }
+  /// FrictionEstimator::error_bars() of the model in use.
+  ErrorBars<S> error_bars() const {
+    return visit([](const auto& m) { return m.error_bars(); });
   }
   /// The estimator of friction model F, null when another is in use.
   template <Friction F>

@@ -117,6 +117,7 @@ class Estimator {
     }
     start_after1_ = on_stage1([](const auto& st) { return st.start_after(); });
     typename Mechanical::Config m = cfg_.stage2;
+    m.drem.error_bars = false;  // the PMSM model reports no error bars (docs/pmsm.md)
     if (per_unit()) {
       const S lm0 = cfg_.stage1.drem.prior(2);
       m.drem.prior = lm0 > S(0) ? Vector<S, 3>(cfg_.stage2.drem.prior / lm0) : Vector<S, 3>::Zero();
