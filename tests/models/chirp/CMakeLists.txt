@@ -18,3 +18,4 @@ drem_add_no_exceptions_rtti_check(chirp no_exceptions_rtti.cpp)
 # when named: scripts/test does not compile it).
 add_executable(drem_chirp_figures EXCLUDE_FROM_ALL chirp_figures.cpp)
 target_link_libraries(drem_chirp_figures PRIVATE drem::drem drem_warnings)
+target_include_directories(drem_chirp_figures PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)

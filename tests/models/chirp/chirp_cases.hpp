@@ -9,23 +9,14 @@
 
 #include "drem/models/chirp/estimator.hpp"
 #include "drem/sim/chirp.hpp"
+#include "sanitized.hpp"
 
 namespace chirp_test {
 
 using dremlib::sim::PowerLawChirp;
 
 /// Under AddressSanitizer the statistical tests run fewer seeds and cases.
-#if defined(__has_feature)
-#if __has_feature(address_sanitizer)
-inline constexpr bool kSanitized = true;
-#else
-inline constexpr bool kSanitized = false;
-#endif
-#elif defined(__SANITIZE_ADDRESS__)
-inline constexpr bool kSanitized = true;
-#else
-inline constexpr bool kSanitized = false;
-#endif
+using dremlib::test::kSanitized;
 
 /// A sampled record: signal, rate, span, white noise (standard deviation as a share of A).
 struct Record {

@@ -10,6 +10,7 @@
 #include "drem/baselines/inverse_model.hpp"
 #include "drem/models/mechanical/mechanical.hpp"
 #include "drem/sim/axis.hpp"
+#include "sanitized.hpp"
 
 namespace {
 
@@ -25,16 +26,7 @@ constexpr double kPi = std::numbers::pi;
 
 // The sanitizer build (clang, ASan + UBSan, -O1) runs the 1 kHz records only: the same code paths
 // at a tenth of the samples; the 10 kHz records are the release build's.
-#if defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define DREM_TEST_SANITIZED 1
-#endif
-#endif
-#ifdef DREM_TEST_SANITIZED
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
+using dremlib::test::kSanitized;
 
 std::vector<double> rates() {
   if (kSanitized) return {1e3};

@@ -13,6 +13,7 @@
 
 #include "drive_cases.hpp"
 #include "run_drem.hpp"
+#include "sanitized.hpp"
 
 namespace {
 
@@ -415,16 +416,7 @@ std::map<std::string, std::vector<double>> read_columns(const std::string& csv) 
   return cols;
 }
 
-#if defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define DREM_PMSM_TEST_SANITIZED 1
-#endif
-#endif
-#ifdef DREM_PMSM_TEST_SANITIZED
-constexpr bool kLongRecords = false;  // 60 s records take minutes under the sanitizers
-#else
-constexpr bool kLongRecords = true;
-#endif
+constexpr bool kLongRecords = !dremlib::test::kSanitized;  // 60 s records take minutes there
 
 // R rising 20 % and lambda_m falling 3 % on the salient scenario, linearly and first-order (time
 // constant half the record), over 4 s and 60 s: with stage1.track_drift R and lambda_m within 1 %

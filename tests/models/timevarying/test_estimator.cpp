@@ -11,6 +11,7 @@
 
 #include "cases.hpp"
 #include "drem/baselines/kalman.hpp"
+#include "sanitized.hpp"
 
 namespace {
 
@@ -25,16 +26,7 @@ using dremlib::test::with_defaults;
 // The sanitizer build (clang, ASan + UBSan, -O1) runs the error bars on the first record only
 // (the paper's example at 1 kHz; 211 s for all six) and the refinement's comparison on 5 seeds: the
 // same code paths at a fraction of the samples; the full sets are the release build's.
-#if defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define DREM_TV_TEST_SANITIZED 1
-#endif
-#endif
-#ifdef DREM_TV_TEST_SANITIZED
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
+using dremlib::test::kSanitized;
 
 TEST(TimeVaryingNomoto, paper_settings_reach_the_reference_at_1_khz) {
   // [Ref-Dang2021] (1 kHz, first-order hold, exact steps): max error 2.5e-6; target: at most 1e-5.
