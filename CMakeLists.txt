@@ -83,9 +83,9 @@ if(DREM_BUILD_PYTHON)
   add_subdirectory(python)
 endif()
 
-# The benchmarks before the tests: their two units are the longest of the build (about 80 s of
-# CPU each), and ninja starts what comes first in the manifest first, so they compile beside the
-# tests instead of alone at the end.
+# The benchmarks: built when named (bench/CMakeLists.txt), before the tests in the manifest, so
+# that a build that names them with the rest starts their two long units (about 90 s of CPU each)
+# first.
 if(DREM_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

@@ -1,11 +1,13 @@
 find_package(benchmark REQUIRED)
-add_executable(drem_bench bench_core.cpp bench_models.cpp)
+# Built when named (docs/performance.md: --target drem_bench drem_count), not by `all`: its two
+# units take 180 s of CPU, 15 % of the release build, and no test runs it; scripts/test
+# therefore does not compile it, and a change that breaks it shows when the benchmarks are run.
+add_executable(drem_bench EXCLUDE_FROM_ALL bench_core.cpp bench_models.cpp)
 target_link_libraries(drem_bench PRIVATE drem::drem drem::sim drem_warnings benchmark::benchmark_main)
 set_target_properties(drem_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 
 # The same workloads, N updates at a time, for instruction counts: bench/callgrind.sh builds it
-# when it runs (not part of `all`: its workloads are drem_bench's, which every build compiles,
-# and compiling them again takes 90 s of CPU that no test needs).
+# when it runs (not part of `all` either).
 add_executable(drem_count EXCLUDE_FROM_ALL count_instructions.cpp)
 target_link_libraries(drem_count PRIVATE drem::drem drem::sim drem_warnings)
 set_target_properties(drem_count PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

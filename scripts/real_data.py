@@ -71,18 +71,19 @@ def hsm150(drem, data, figdir):
     tables = {}
     est = {run: mechanical(drem, data, run) for run in HSM_RUNS}
     rows = ["| run | j [kg m^2] | j error | j_sd | f [N m s] | f error | f_sd | tau_L [N m] | "
-            "noise_sd [N m] | within 15 % / 10 % from |", "|---|---|---|---|---|---|---|---|---|---|"]
+            "noise_sd [N m] | fit | within 15 % / 10 % from |",
+            "|---|---|---|---|---|---|---|---|---|---|---|"]
     for run in HSM_RUNS:
         e = est[run]
         ej, ef = errors(e)
         rows.append("| %s | %.3e | %+.1f %% | %.1f %% | %.3e | %+.1f %% | %.1f %% | %+.4f | %.1e | "
-                    "%.2f s |" % (
+                    "%.2f | %.2f s |" % (
                         run, e["j"][-1], 100 * ej[-1], 100 * e["j_sd"][-1] / e["j"][-1],
                         e["f"][-1], 100 * ef[-1], 100 * e["f_sd"][-1] / e["f"][-1],
-                        e["tau_L"][-1], e["noise_sd"][-1], settle_time(e)))
+                        e["tau_L"][-1], e["noise_sd"][-1], e["fit"][-1], settle_time(e)))
     js = np.array([est[r]["j"][-1] for r in HSM_RUNS])
     fs = np.array([est[r]["f"][-1] for r in HSM_RUNS])
-    rows.append("| spread | %.3e .. %.3e (sd %.1f %%) | | | %.3e .. %.3e (sd %.1f %%) | | | | | |" % (
+    rows.append("| spread | %.3e .. %.3e (sd %.1f %%) | | | %.3e .. %.3e (sd %.1f %%) | | | | | | |" % (
         js.min(), js.max(), 100 * js.std(ddof=1) / J_CAT, fs.min(), fs.max(),
         100 * fs.std(ddof=1) / B_CAT))
     tables["hsm150-defaults"] = "\n".join(rows)

@@ -101,6 +101,13 @@ TEST_F(CliChirp, refine_rls_fills_the_refined_and_sd_columns) {
   const auto bad = estimate(csv, {"--set", "signal.n=3", "--set", "estimator.refine=\"kalman\""});
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("estimator.refine"), std::string::npos) << bad.err;
+  // An unknown preset is a configuration error naming the key and the values it takes.
+  const auto preset = estimate(csv, {"--set", "signal.n=3", "--set", "estimator.preset=\"fast\""});
+  EXPECT_EQ(preset.exit_code, 2);
+  EXPECT_NE(preset.err.find("estimator.preset"), std::string::npos) << preset.err;
+  EXPECT_NE(preset.err.find("expected \"default\" or \"paper\", got \"fast\""), std::string::npos)
+      << preset.err;
+  EXPECT_TRUE(preset.out.empty()) << "no row before the configuration is checked";
 }
 
 TEST_F(CliChirp, config_file_with_gains_per_element_and_without_decorrelation) {

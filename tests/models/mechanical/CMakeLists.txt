@@ -5,3 +5,8 @@
 drem_add_test(drem_mechanical_tests test_mechanical.cpp test_friction.cpp test_direction.cpp
   test_no_allocation.cpp test_cli.cpp test_error_bars.cpp UNITY RUNS_DREM
   LIBS drem_sim)
+
+# The figures of docs/mechanical.md that the tests do not print (not a test): build
+# drem_mechanical_figures and run it (built only when named: scripts/test does not compile it).
+add_executable(drem_mechanical_figures EXCLUDE_FROM_ALL figures.cpp)
+target_link_libraries(drem_mechanical_figures PRIVATE drem::drem drem::sim drem_warnings)
