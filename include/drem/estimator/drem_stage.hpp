@@ -244,7 +244,6 @@ class DremStage {
     skipped_ = 0;
     refined_ = false;
     scores_.reset();
-    open_m_.setZero();
     m_start_.setZero();
     open_score_.setZero();
     open_power_.setZero();
@@ -309,11 +308,11 @@ class DremStage {
   /// estimate was certified (block_covariance.hpp), into `out`; false (out untouched) with
   /// error_bars off or before two certified blocks. It describes spread, not bias: an error in a
   /// regressor or in the model shifts the estimate by what no residual shows. O(Q^3), on demand.
-  bool covariance(Matrix<double, Q, Q>& out) const {
+  bool covariance(Matrix<double, Q, Q>& out) const { return covariance(out, inflation(m_)); }
+  /// The same with inflation(m()) already formed by the caller.
+  bool covariance(Matrix<double, Q, Q>& out, const Inflation<Q>& inf) const {
     Square b;
-    const S d = forgetting_ > S(0) ? std::exp(-forgetting_ * elapsed_) : S(1);
-    if (!bars_ || !scores_.score_variance(b, Square(m_ - d * m_start_))) return false;
-    const Inflation<Q> inf = inflation(m_);
+    if (!bars_ || !scores_.score_variance(b, Square(m_ - decay() * m_start_))) return false;
     for (int i = 0; i < Q; ++i) {
       if (!(inf.d(i) > 0.0)) return false;
     }
@@ -337,8 +336,6 @@ class DremStage {
   }
   /// Whether the error bars are kept (DremSettings::error_bars with the accumulated extension).
   bool error_bars_on() const { return bars_; }
-  /// Certified blocks whose scores entered covariance().
-  int certified_blocks() const { return scores_.blocks(); }
 
  private:
   // The error bars' per-sample part: each row's residual e_i = Y_i - Phi_i theta at the newest
@@ -368,9 +365,8 @@ class DremStage {
     }
     elapsed_ += h;
     if (elapsed_ < block_time_) return;
-    const S d = forgetting_ > S(0) ? std::exp(-forgetting_ * elapsed_) : S(1);
-    open_m_ = m_ - d * m_start_;
-    if (scores_.add(open_score_, open_m_, d, ft_.converged())) {
+    const S d = decay();
+    if (scores_.add(open_score_, Square(m_ - d * m_start_), d, ft_.converged())) {
       power_ += open_power_;
       power_time_ += open_time_;
       power_samples_ += open_samples_;
@@ -381,6 +377,9 @@ class DremStage {
     open_time_ = elapsed_ = S(0);
     open_samples_ = 0;
   }
+
+  // The extension's weight e^(-a T) over the open block.
+  S decay() const { return forgetting_ > S(0) ? std::exp(-forgetting_ * elapsed_) : S(1); }
 
   template <typename DP, typename DY>
   void form(const Eigen::MatrixBase<DP>& phi, const Eigen::MatrixBase<DY>& y) {
@@ -410,7 +409,7 @@ class DremStage {
   bool bars_ = false;
   S block_time_ = S(0), forgetting_ = S(0), elapsed_ = S(0);
   ScoreVariance<S, Q> scores_;
-  Square open_m_ = Square::Zero(), m_start_ = Square::Zero();  // the block's dM; M at its start
+  Square m_start_ = Square::Zero();  // M at the open block's start
   Theta open_score_ = Theta::Zero();
   Vector<S, MaxRows> open_power_ = Vector<S, MaxRows>::Zero(), power_ = Vector<S, MaxRows>::Zero();
   S open_time_ = S(0), power_time_ = S(0);

@@ -242,7 +242,8 @@ class FrictionEstimator {
     ErrorBars<S> out;
     if (!problems_.ok()) return out;
     Matrix<double, Q, Q> c;
-    if (drem_.covariance(c)) {
+    const auto vif = inflation(drem_.m());  // for the covariance and identified() alike
+    if (drem_.covariance(c, vif)) {
       auto sd = [](double v) { return v >= 0.0 ? S(std::sqrt(v)) : ErrorBars<S>::nan; };
       out.j = sd(c(0, 0));
       if constexpr (F == Friction::asymmetric) {
@@ -263,7 +264,7 @@ class FrictionEstimator {
       // A parameter the data do not determine has none: the ridge that holds it at its prior is
       // not information about it.
       if constexpr (F != Friction::viscous) {
-        const Identified id = identified();
+        const Identified id = identified(vif);
         if (!id[0]) out.j = ErrorBars<S>::nan;
         if (!id[1]) out.f_pos = ErrorBars<S>::nan;
         if (!id[Q - 2]) out.f_c = ErrorBars<S>::nan;
@@ -301,9 +302,13 @@ class FrictionEstimator {
   /// that shows it: any motion for j and f, both directions for f_c and tau_L (one way only, only
   /// f_c sign + tau_L is seen), each direction for f_pos and f_neg.
   Identified identified() const {
+    if (!problems_.ok()) return Identified{};
+    return identified(inflation(drem_.m()));
+  }
+
+ private:
+  Identified identified(const Inflation<Q>& vif) const {
     Identified id{};
-    if (!problems_.ok()) return id;
-    const auto vif = inflation(drem_.m());
     const bool moved = seen_pos_ || seen_neg_ || F == Friction::viscous;
     const bool both = seen_pos_ && seen_neg_;
     for (int i = 0; i < Q; ++i) {
@@ -320,7 +325,6 @@ class FrictionEstimator {
     return id;
   }
 
- private:
   static constexpr int sign_ch = 3;        // sign(theta'), zero-order hold
   static constexpr int pos_ch = 4;         // the positive part of the motion (asymmetric)
   using Chain = LagChain<S, 2, channels>;  // (theta relative to the last sample, 1, T[, sign, +])
