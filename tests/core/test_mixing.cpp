@@ -1,10 +1,14 @@
-// Mixing: det and adj by closed forms (q <= 4) and by the SVD (q > 4), the mixing of q = 5 by
-// minors, against brute force.
+// Mixing: det and adj by closed forms (q <= 4) and by the pivoted LU (q > 4), the mixing of an
+// upper-triangular R, against brute force and against long-double cofactors of ill-conditioned M.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
+#include <type_traits>
+
+#include <Eigen/QR>
 
 #include "drem/regression/mixing.hpp"
 #include "reference.hpp"
@@ -163,40 +167,136 @@ TYPED_TEST(Mixing, mix_gives_z_equal_delta_times_theta) {
   }
 }
 
-// q = 5 is mixed by the Laplace expansion of minors (fixed and runtime size alike): Delta and Z =
-// adj(M) N as brute force gives them, for regular, scaled and singular (rank 4 and 3) M.
-TYPED_TEST(Mixing, q_5_mixes_by_minors_as_brute_force_including_singular_matrices) {
-  using S = TypeParam;
-  std::mt19937_64 rng(23);
+// q = 5..8 are mixed by the pivoted LU (fixed and runtime size alike): Delta and Z = adj(M) N as
+// brute force gives them, for regular, scaled and singular (rank q-1 and q-2) M.
+template <typename S, int Q>
+void expect_lu_mixing_matches_brute_force(std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  for (int rep = 0; rep < 24; ++rep) {
-    const int rank = rep % 3 == 0 ? 5 : rep % 3 == 1 ? 4 : 3;
-    Dyn<S> m = Dyn<S>::Zero(5, 5);
+  for (int rep = 0; rep < 12; ++rep) {
+    const int rank = rep % 3 == 0 ? Q : rep % 3 == 1 ? Q - 1 : Q - 2;
+    Dyn<S> m = Dyn<S>::Zero(Q, Q);
     for (int r = 0; r < rank; ++r) {
-      Eigen::Matrix<S, 5, 1> a, b;
-      for (int i = 0; i < 5; ++i) {
+      Eigen::Matrix<S, Q, 1> a, b;
+      for (int i = 0; i < Q; ++i) {
         a(i) = S(u(rng));
         b(i) = S(u(rng));
       }
       m += a * b.transpose();
     }
     m *= S(rep % 4 == 0 ? 1e-3 : rep % 4 == 1 ? 1.0 : 30.0);
-    Eigen::Matrix<S, 5, 1> n;
-    for (int i = 0; i < 5; ++i) n(i) = S(u(rng));
+    Eigen::Matrix<S, Q, 1> n;
+    for (int i = 0; i < Q; ++i) n(i) = S(u(rng));
     const auto ref = m.template cast<long double>().eval();
     const long double det_ref = dremlib::test::brute_det(ref);
     const auto z_ref = (dremlib::test::brute_adj(ref) * n.template cast<long double>()).eval();
-    const Eigen::Matrix<S, 5, 5> fixed = m;
+    const Eigen::Matrix<S, Q, Q> fixed = m;
     const auto a = dremlib::mix(fixed, n);
     const auto b = dremlib::mix(m, Eigen::Matrix<S, Eigen::Dynamic, 1, 0, 8, 1>(n));
-    const double scale_z = tol<S>(m, 4) * (1 + static_cast<double>(n.norm()));
+    const double scale_z = tol<S>(m, Q - 1) * (1 + static_cast<double>(n.norm()));
     for (const auto* mixed : {&a.delta, &b.delta}) {
-      EXPECT_NEAR(static_cast<double>(*mixed), static_cast<double>(det_ref), tol<S>(m, 5))
-          << "rank " << rank;
+      EXPECT_NEAR(static_cast<double>(*mixed), static_cast<double>(det_ref), tol<S>(m, Q))
+          << "q " << Q << " rank " << rank;
     }
-    for (int i = 0; i < 5; ++i) {
+    for (int i = 0; i < Q; ++i) {
       EXPECT_NEAR(static_cast<double>(a.z(i)), static_cast<double>(z_ref(i)), scale_z) << i;
       EXPECT_NEAR(static_cast<double>(b.z(i)), static_cast<double>(z_ref(i)), scale_z) << i;
+    }
+  }
+}
+
+TYPED_TEST(Mixing, q_5_to_8_mix_by_lu_as_brute_force_including_singular_matrices) {
+  using S = TypeParam;
+  std::mt19937_64 rng(23);
+  expect_lu_mixing_matches_brute_force<S, 5>(rng);
+  expect_lu_mixing_matches_brute_force<S, 6>(rng);
+  expect_lu_mixing_matches_brute_force<S, 7>(rng);
+  expect_lu_mixing_matches_brute_force<S, 8>(rng);
+}
+
+// Ill-conditioned M = U diag(s) V^T (U, V random orthogonal; s in [0.5, 2] but the last, 1/cond,
+// or spread geometrically down to 1/cond): Delta and Z from the pivoted LU against cofactors in
+// long double (test::pivoted_adj), up to condition 1e12 in double (1e4 in float, whose rounding
+// of M alone moves a smaller singular value). A backward-stable factorisation gives Delta to
+// about q eps cond relative (the perturbation bound of det), Z no worse.
+TYPED_TEST(Mixing, lu_mixing_is_accurate_against_long_double_cofactors_up_to_condition_1e12) {
+  using S = TypeParam;
+  const double eps = dremlib::test::eps<S>();
+  const double wide = std::numeric_limits<double>::epsilon();  // the factorisation's arithmetic
+  const double top = std::is_same_v<S, float> ? 1e4 : 1e12;
+  std::mt19937_64 rng(31);
+  std::normal_distribution<double> g;
+  std::uniform_real_distribution<double> spread(0.5, 2.0);
+  for (int q = 5; q <= 8; ++q) {
+    for (double cond = 1.0; cond <= top; cond *= 1e3) {
+      for (int rep = 0; rep < 6; ++rep) {
+        Eigen::MatrixXd x(q, q), y(q, q);
+        for (Eigen::Index i = 0; i < x.size(); ++i) {
+          x.data()[i] = g(rng);
+          y.data()[i] = g(rng);
+        }
+        const Eigen::MatrixXd uq = x.householderQr().householderQ();
+        const Eigen::MatrixXd vq = y.householderQr().householderQ();
+        Eigen::VectorXd s(q);
+        for (int i = 0; i < q; ++i) {
+          s(i) = rep % 2 == 0 ? spread(rng) : std::pow(cond, -0.5 * i / (q - 1));
+        }
+        s(q - 1) = 1.0 / cond;
+        const Dyn<S> m = (uq * s.asDiagonal() * vq.transpose()).cast<S>();
+        Eigen::Matrix<S, Eigen::Dynamic, 1, 0, 8, 1> n(q);
+        for (int i = 0; i < q; ++i) n(i) = S(g(rng));
+        const auto ref = m.template cast<long double>().eval();
+        const long double det_ref = dremlib::test::pivoted_det(ref);
+        const dremlib::test::LVec z_ref =
+            dremlib::test::pivoted_adj(ref) * n.template cast<long double>();
+        const auto mixed = dremlib::mix(m, n);
+        const double bound = 4.0 * q * (eps + wide * cond);
+        const double det_err =
+            std::abs(static_cast<double>(mixed.delta - det_ref) / static_cast<double>(det_ref));
+        EXPECT_LT(det_err, bound) << "q " << q << " cond " << cond << " rep " << rep;
+        const double z_err = static_cast<double>(
+            (mixed.z.template cast<long double>() - z_ref).norm() / z_ref.norm());
+        EXPECT_LT(z_err, bound) << "q " << q << " cond " << cond << " rep " << rep;
+      }
+    }
+  }
+}
+
+// An upper-triangular R (the square-root extension's form) is mixed without a factorisation:
+// Delta = prod R_ii and Z = adj(R) zeta as brute force gives them, with zero pivots (rank q-1,
+// q-2) and entries of different sizes; the strict lower part is not read.
+TYPED_TEST(Mixing, upper_triangular_mixing_matches_brute_force_including_zero_pivots) {
+  using S = TypeParam;
+  std::mt19937_64 rng(37);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int q = 1; q <= 8; ++q) {
+    for (int rep = 0; rep < 8; ++rep) {
+      Dyn<S> r = Dyn<S>::Zero(q, q);
+      for (int i = 0; i < q; ++i)
+        for (int j = i; j < q; ++j) r(i, j) = S(u(rng) * (rep % 2 == 0 ? 1.0 : std::pow(10.0, i)));
+      if (rep % 4 == 2) r(rep % q, rep % q) = S(0);
+      if (rep % 4 == 3 && q > 1) r(0, 0) = r(q - 1, q - 1) = S(0);
+      Eigen::Matrix<S, Eigen::Dynamic, 1, 0, 8, 1> zeta(q);
+      for (int i = 0; i < q; ++i) zeta(i) = S(u(rng));
+      Dyn<S> noisy = r;  // the lower part filled with junk that must not be read
+      for (int i = 0; i < q; ++i)
+        for (int j = 0; j < i; ++j) noisy(i, j) = S(1e30);
+      Eigen::Matrix<S, Eigen::Dynamic, 1, 0, 8, 1> z;
+      const S delta = dremlib::mix_upper_triangular(noisy, zeta, z);
+      const auto ref = r.template cast<long double>().eval();
+      const long double det_ref = dremlib::test::brute_det(ref);
+      const dremlib::test::LVec z_ref =
+          dremlib::test::brute_adj(ref) * zeta.template cast<long double>();
+      ASSERT_EQ(z.size(), q);
+      EXPECT_NEAR(static_cast<double>(delta), static_cast<double>(det_ref), tol<S>(r, q) + 1e-300)
+          << "q " << q << " rep " << rep;
+      const double scale_z = tol<S>(r, q - 1) * (1 + static_cast<double>(zeta.norm()));
+      for (int i = 0; i < q; ++i) {
+        EXPECT_NEAR(static_cast<double>(z(i)), static_cast<double>(z_ref(i)), scale_z)
+            << "q " << q << " rep " << rep << " i " << i;
+      }
+      const auto dense = dremlib::mix(r, zeta);  // the same numbers as the general mixing
+      EXPECT_NEAR(static_cast<double>(delta), static_cast<double>(dense.delta),
+                  tol<S>(r, q) + 1e-300);
     }
   }
 }

@@ -55,7 +55,7 @@ void run_pipeline_without_allocating() {
       ft.update(mixed4.delta, mixed4.z, h);
       if (k % 100 == 0) {
         big(0, 1) = s;
-        const auto mixed6 = dremlib::mix(big, big_n);  // the SVD path
+        const auto mixed6 = dremlib::mix(big, big_n);  // the pivoted LU
         (void)mixed6;
       }
     }

@@ -61,6 +61,50 @@ inline LMat brute_adj(const LMat& m) {
   return adj;
 }
 
+/// Determinant by Gaussian elimination with partial pivoting in long double: backward stable, so
+/// accurate to about 1e-19 times the condition number where the cofactor expansion cancels.
+inline long double pivoted_det(LMat a) {
+  const Eigen::Index n = a.rows();
+  long double det = 1.0L;
+  for (Eigen::Index k = 0; k < n; ++k) {
+    Eigen::Index p = k;
+    for (Eigen::Index i = k + 1; i < n; ++i) {
+      if (std::fabs(a(i, k)) > std::fabs(a(p, k))) p = i;
+    }
+    if (a(p, k) == 0.0L) return 0.0L;
+    if (p != k) {
+      a.row(k).swap(a.row(p));
+      det = -det;
+    }
+    det *= a(k, k);
+    for (Eigen::Index i = k + 1; i < n; ++i) {
+      const long double l = a(i, k) / a(k, k);
+      for (Eigen::Index j = k + 1; j < n; ++j) a(i, j) -= l * a(k, j);
+    }
+  }
+  return det;
+}
+
+/// Adjugate from long-double cofactors, each minor's determinant by pivoted_det.
+inline LMat pivoted_adj(const LMat& m) {
+  const Eigen::Index n = m.rows();
+  LMat adj(n, n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (Eigen::Index j = 0; j < n; ++j) {
+      LMat minor(n - 1, n - 1);
+      for (Eigen::Index r = 0, rr = 0; r < n; ++r) {
+        if (r == i) continue;
+        for (Eigen::Index c = 0, cc = 0; c < n; ++c) {
+          if (c != j) minor(rr, cc++) = m(r, c);
+        }
+        ++rr;
+      }
+      adj(j, i) = (((i + j) % 2) ? -1.0L : 1.0L) * pivoted_det(minor);
+    }
+  }
+  return adj;
+}
+
 /// x' = A x + B v(s) over [0, h] by classical RK4 with n sub-steps, in long double.
 inline LVec rk4_linear(const LMat& a, const LMat& b, LVec x,
                        const std::function<LVec(long double)>& v, long double h, int n = 2000) {

@@ -23,7 +23,6 @@
 //   q = 3, float:  263 against 261,               time 0.69 (15.3 against 22.3)
 //   q = 4, double: 494 against 553,               time 1.26 (40.1 against 31.8)
 //   q = 4, float:  429 against 416,               time 1.41 (36.8 against 26.1)
-//   q = 5, double and float: within 1 % in both (the SVD of the mixing takes nearly all of it).
 // So q = 3 (chirp) takes the packed form and the other sizes the full one. At q = 4 the packed
 // form, unpacked for mix(), runs slower on as many or fewer instructions, probably because its
 // products are stored entry by entry and loaded back in pairs by the vectorised filter, which

@@ -7,12 +7,20 @@
 // never formed as Delta * M^-1, which is ill-posed exactly where Delta is near zero:
 // - q = 1..4: closed-form cofactors (no division at all); a runtime-sized M of such a q is
 //   copied to the compile-time size first (mix_into), so the closed forms run on fixed storage;
-// - q = 5, mixing (mix, mix_into): Cramer's numerators by the Laplace expansion along two rows
-//   from 2 x 2 minors formed once (detail::mix_by_minors5), likewise without a division;
-// - q > 4 (q > 5 for mixing): from the singular value decomposition M = U S V^T,
-//     adj(M) = det(U) det(V) V diag(prod_{j != i} s_j) U^T,  det(M) = det(U) det(V) prod s_j,
-//   with the products formed from prefix and suffix products, so it stays finite and correct for
-//   singular M (rank q-1 gives the rank-one adjugate, lower rank gives zero).
+// - q > 4: one LU factorisation with partial pivoting, P M = L U (L unit lower triangular), and
+//     det M = sign(P) prod U_ii,   adj(M) = sign(P) adj(U) L^-1 P,
+//   with adj(U) y formed without a division (detail::adjugate_upper). The only divisions are by
+//   the pivots of the elimination, each the largest entry of its column (|L_ij| <= 1); a column
+//   with no nonzero pivot is skipped, P M = L U still holds with U_kk = 0, and the same formulas
+//   give the rank-one adjugate of rank q-1 and zero below, with no test of singularity;
+// - an upper-triangular R theta = zeta (the square-root extension's form, mix_upper_triangular):
+//   adj(R) zeta without a factorisation, O(q^2).
+// Against cofactors in long double (tests/core/test_mixing.cpp) Delta and Z are within
+// 4 q eps cond(M) up to condition 1e12, the bound of a backward-stable factorisation, and exact
+// at singular M ([Stewart1998]: the adjugate stays well conditioned there, and a factorisation
+// of M gives it), so no singularity test or second path is needed. The factorisation runs in
+// double for float (products of float-range numbers could underflow in float, and float's
+// cancellation would lose weakly excited unknowns).
 //
 // Equilibrated mixing (mix_equilibrated) is the mixing of the well-scaled M~ = D M D, N~ = D N,
 // D = diag(M_ii^{-1/2}) (unit diagonal), mapped back:
@@ -25,11 +33,9 @@
 #pragma once
 
 #include <cmath>
-#include <limits>
 #include <type_traits>
 
-#include <Eigen/LU>
-#include <Eigen/SVD>
+#include <Eigen/Core>
 
 #include "drem/common.hpp"
 
@@ -100,39 +106,113 @@ typename D::Scalar adj4(const Eigen::MatrixBase<D>& a, R* r) {
   return s0 * c5 - s1 * c4 + s2 * c3 + s3 * c2 - s4 * c1 + s5 * c0;
 }
 
-/// Determinant and adjugate from the SVD (general q); r may be null (determinant only).
-template <typename D, typename R>
-typename D::Scalar svd_adjugate(const Eigen::MatrixBase<D>& a, R* r) {
-  using S = typename D::Scalar;
-  using Plain = typename D::PlainObject;
-  const Eigen::JacobiSVD<Plain, Eigen::NoQRPreconditioner> svd(
-      a.derived(), Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const auto& s = svd.singularValues();
-  const Eigen::Index q = a.rows();
-  const S sign_u = svd.matrixU().partialPivLu().determinant() < S(0) ? S(-1) : S(1);
-  const S sign_v = svd.matrixV().partialPivLu().determinant() < S(0) ? S(-1) : S(1);
-  const S sign = sign_u * sign_v;
-  S prod = S(1);
-  for (Eigen::Index i = 0; i < q; ++i) prod *= s(i);
-  if (r != nullptr) {
-    // others(i) = prod_{j != i} s_j from prefix and suffix products (no division).
-    typename Eigen::JacobiSVD<Plain, Eigen::NoQRPreconditioner>::SingularValuesType others = s;
-    S prefix = S(1);
-    for (Eigen::Index i = 0; i < q; ++i) {
-      others(i) = prefix;
-      prefix *= s(i);
+/// The working type of the factorisation: double for float, S otherwise.
+template <typename S>
+using Wide = std::conditional_t<std::is_same_v<S, float>, double, S>;
+
+/// det U and z = adj(U) y for the leading q x q upper triangle of u (the rest is not read),
+/// without a division: with s_i = prod_{k >= i} U_kk and p_i = prod_{k < i} U_kk, the scaled
+/// unknowns t_i = s_i theta_i of U theta = y obey
+///     t_i = s_(i+1) y_i - sum_{j > i} U_ij (prod_{i < k < j} U_kk) t_j,
+/// and Z_i = p_i t_i = det(U) theta_i; a polynomial identity in the entries, so it holds for
+/// singular U too (a zero U_kk zeroes every Z_i but those of the unknowns it leaves undetermined).
+/// t is scratch of at least q entries; z may alias t.
+template <typename W, typename U, typename Y, typename T, typename Z>
+W adjugate_upper(const U& u, const Y& y, T& t, Z& z, int q) {
+  W suffix = W(1);  // s_(i+1)
+  for (int i = q - 1; i >= 0; --i) {
+    W acc = W(0), c = W(1);
+    for (int j = i + 1; j < q; ++j) {
+      acc += W(u(i, j)) * c * W(t(j));
+      c *= W(u(j, j));
     }
-    S suffix = S(1);
-    for (Eigen::Index i = q - 1; i >= 0; --i) {
-      others(i) *= suffix;
-      suffix *= s(i);
-    }
-    r->noalias() = sign * (svd.matrixV() * others.asDiagonal() * svd.matrixU().transpose());
+    t(i) = suffix * W(y(i)) - acc;
+    suffix *= W(u(i, i));
   }
-  return sign * prod;
+  W prefix = W(1);
+  for (int i = 0; i < q; ++i) {
+    const W ti = W(t(i));
+    z(i) = prefix * ti;
+    prefix *= W(u(i, i));
+  }
+  return prefix;
 }
 
-/// The formula for a q x q matrix: its own closed form for q <= 4, the SVD (5) beyond.
+/// P A = L U in place by partial pivoting (A's strict lower part becomes L's, U is its upper
+/// triangle), the same row exchanges applied to the rows of b (a matrix of right-hand sides,
+/// which the elimination carries to L^-1 P b). Returns sign(P). A column whose entries from the
+/// diagonal down are all zero is left as it is: U_kk = 0, no division.
+template <typename A, typename B>
+typename A::Scalar lu_in_place(A& a, B& b) {
+  using W = typename A::Scalar;
+  const Eigen::Index q = a.rows();
+  W sign = W(1);
+  for (Eigen::Index k = 0; k < q; ++k) {
+    Eigen::Index p = k;
+    W big = std::abs(a(k, k));
+    for (Eigen::Index i = k + 1; i < q; ++i) {
+      const W v = std::abs(a(i, k));
+      if (v > big) {
+        big = v;
+        p = i;
+      }
+    }
+    if (!(big > W(0))) continue;  // nothing to eliminate (or NaN: Delta and Z come out NaN)
+    if (p != k) {
+      a.row(k).swap(a.row(p));
+      b.row(k).swap(b.row(p));
+      sign = -sign;
+    }
+    const W inv = W(1) / a(k, k);
+    for (Eigen::Index i = k + 1; i < q; ++i) {
+      const W l = a(i, k) * inv;
+      a(i, k) = l;
+      if (l == W(0)) continue;
+      for (Eigen::Index j = k + 1; j < q; ++j) a(i, j) -= l * a(k, j);
+      for (Eigen::Index j = 0; j < b.cols(); ++j) b(i, j) -= l * b(k, j);
+    }
+  }
+  return sign;
+}
+
+/// A copy of M in the factorisation's working type, of M's compile-time size and capacity.
+template <typename D>
+using WideCopy = Eigen::Matrix<Wide<typename D::Scalar>, D::RowsAtCompileTime, D::ColsAtCompileTime,
+                               0, D::MaxRowsAtCompileTime, D::MaxColsAtCompileTime>;
+template <typename D>
+using WideColumn =
+    Eigen::Matrix<Wide<typename D::Scalar>, D::RowsAtCompileTime, 1, 0, D::MaxRowsAtCompileTime, 1>;
+
+/// det(M) and, where r is not null, r = adj(M), from one pivoted LU (general q).
+template <typename D, typename R>
+typename D::Scalar lu_adjugate(const Eigen::MatrixBase<D>& m, R* r) {
+  using S = typename D::Scalar;
+  using W = Wide<S>;
+  const int q = static_cast<int>(m.rows());
+  WideCopy<D> a = m.template cast<W>();
+  // P I, carried to L^-1 P (no columns for the determinant alone)
+  Eigen::Matrix<W, D::RowsAtCompileTime, Eigen::Dynamic, 0, D::MaxRowsAtCompileTime,
+                D::MaxColsAtCompileTime>
+      e;
+  if (r != nullptr) {
+    e.setIdentity(q, q);
+  } else {
+    e.resize(q, 0);
+  }
+  const W sign = lu_in_place(a, e);
+  WideColumn<D> t(q), col(q);
+  W det = sign;
+  for (int i = 0; i < q; ++i) det *= a(i, i);
+  if (r != nullptr) {
+    for (int j = 0; j < q; ++j) {
+      adjugate_upper<W>(a, e.col(j), t, col, q);
+      for (int i = 0; i < q; ++i) (*r)(i, j) = S(sign * col(i));
+    }
+  }
+  return S(det);
+}
+
+/// The formula for a q x q matrix: its own closed form for q <= 4, the pivoted LU (5) beyond.
 constexpr int formula(int q) {
   return q <= 4 ? q : 5;
 }
@@ -152,7 +232,7 @@ typename D::Scalar determinant_by(const Eigen::MatrixBase<D>& m) {
   } else if constexpr (F == 4) {
     return adj4(m, static_cast<Plain*>(nullptr));
   } else {
-    return svd_adjugate(m, static_cast<Plain*>(nullptr));
+    return lu_adjugate(m, static_cast<Plain*>(nullptr));
   }
 }
 
@@ -172,14 +252,14 @@ void adjugate_by(const Eigen::MatrixBase<D>& m, R& r) {
   } else if constexpr (F == 4) {
     adj4(m, &r);
   } else if constexpr (F == 5) {
-    svd_adjugate(m, &r);
+    lu_adjugate(m, &r);
   }
 }
 
 /// Calls f(std::integral_constant<int, F>{}) with F = formula(q), the one list of the sizes that
 /// have their own formula (q = 0 gives F = 0). For a compile-time size (Rows) the formula is
-/// chosen at compile time, so the formulas of other sizes (the SVD above all, the costliest
-/// template of the library to compile) are not instantiated; for a runtime size, by a switch on q.
+/// chosen at compile time, so the formulas of other sizes are not instantiated; for a runtime size,
+/// by a switch on q.
 template <int Rows, typename F>
 decltype(auto) with_formula(Eigen::Index q, F&& f) {
   if constexpr (Rows != Eigen::Dynamic) {
@@ -204,7 +284,7 @@ decltype(auto) with_formula(Eigen::Index q, F&& f) {
 
 }  // namespace detail
 
-/// det(M) by closed forms for q <= 4, by the SVD beyond.
+/// det(M) by closed forms for q <= 4, by the pivoted LU beyond.
 template <typename D>
 typename D::Scalar determinant(const Eigen::MatrixBase<D>& m) {
   return detail::with_formula<D::RowsAtCompileTime>(
@@ -229,14 +309,22 @@ struct Mixed {
 
 namespace detail {
 
-/// Delta and Z = adj(M) N for q > 4: one SVD gives both.
+/// Delta and Z = adj(M) N for q > 4 from one pivoted LU of M with N carried along:
+/// Z = sign(P) adj(U) (L^-1 P N).
 template <typename DM, typename DN, typename DZ>
-typename DM::Scalar mix_by_svd(const Eigen::MatrixBase<DM>& m, const Eigen::MatrixBase<DN>& n,
-                               Eigen::MatrixBase<DZ>& z) {
-  typename DM::PlainObject adj(m.rows(), m.cols());
-  const typename DM::Scalar delta = svd_adjugate(m, &adj);
-  z.derived().noalias() = adj * n;
-  return delta;
+typename DM::Scalar mix_by_lu(const Eigen::MatrixBase<DM>& m, const Eigen::MatrixBase<DN>& n,
+                              Eigen::MatrixBase<DZ>& z) {
+  using S = typename DM::Scalar;
+  using W = Wide<S>;
+  const int q = static_cast<int>(m.rows());
+  WideCopy<DM> a = m.template cast<W>();
+  WideColumn<DM> b = n.template cast<W>();
+  const W sign = lu_in_place(a, b);
+  WideColumn<DM> t(q);
+  const W det = adjugate_upper<W>(a, b, t, t, q);
+  z.derived().resize(q);
+  for (int i = 0; i < q; ++i) z(i) = S(sign * t(i));
+  return S(sign * det);
 }
 
 /// Delta and Z = adj(M) N for q <= 4 by the closed forms, Delta from the first column's Laplace
@@ -256,73 +344,15 @@ typename DM::Scalar mix_by_cofactors(const Eigen::MatrixBase<DM>& m, const Eigen
   }
 }
 
-/// Delta and Z = adj(M) N for q = 5 without a division: Z_i = det(M with column i replaced by N)
-/// (Cramer's numerators) and Delta = det M, each by the Laplace expansion along rows 0 and 1,
-///     det A = sum_{p < q} (-1)^(p+q+1) A[01; p q] A[234; the other three columns, in order],
-/// with the 2 x 2 minors of rows 0, 1 and of rows 3, 4 over the six columns of [M N] formed once
-/// and the 3 x 3 minors of rows 2..4 expanded along row 2 from them: about 300 products, exact
-/// polynomials in the entries like the closed forms of q <= 4 (singular M included), in a wider
-/// type than S.
-template <typename DM, typename DN, typename DZ>
-typename DM::Scalar mix_by_minors5(const Eigen::MatrixBase<DM>& m, const Eigen::MatrixBase<DN>& n,
-                                   Eigen::MatrixBase<DZ>& z) {
-  using T = typename DM::Scalar;
-  // The expansion cancels where M is ill-conditioned (a Gram matrix of regressors of different
-  // sizes), so it runs in a wider type: float in double, double in the x87 80-bit long double
-  // where long double is that (64-bit mantissa; elsewhere, in double). With it the timevarying
-  // model's instantaneous normal equations of five unknowns are as exact as with the SVD
-  // (TimeVaryingDefaults.instantaneous_mixing_with_more_rows_than_unknowns_is_exact_too).
-  using Extended =
-      std::conditional_t<std::numeric_limits<long double>::digits == 64, long double, double>;
-  using S = std::conditional_t<std::is_same_v<T, float>, double, Extended>;
-  const auto at = [&](int r, int c) -> S { return S(c < 5 ? m(r, c) : n(r)); };
-  S top[6][6], low[6][6];  // minors of rows (0, 1) and (3, 4) on the columns a, b; antisymmetric
-  for (int a = 0; a < 6; ++a) {
-    top[a][a] = low[a][a] = S(0);
-    for (int b = a + 1; b < 6; ++b) {
-      top[a][b] = at(0, a) * at(1, b) - at(0, b) * at(1, a);
-      top[b][a] = -top[a][b];
-      low[a][b] = at(3, a) * at(4, b) - at(3, b) * at(4, a);
-      low[b][a] = -low[a][b];
-    }
-  }
-  // The ten column pairs (p, q) with the complement (r, s, t), and the sign (-1)^(p+q+1).
-  static constexpr int split[10][5] = {
-      {0, 1, 2, 3, 4}, {0, 2, 1, 3, 4}, {0, 3, 1, 2, 4}, {0, 4, 1, 2, 3}, {1, 2, 0, 3, 4},
-      {1, 3, 0, 2, 4}, {1, 4, 0, 2, 3}, {2, 3, 0, 1, 4}, {2, 4, 0, 1, 3}, {3, 4, 0, 1, 2}};
-  const auto det = [&](const int(&c)[5]) {
-    S d = S(0);
-    for (const auto& e : split) {
-      const int x = c[e[2]], y = c[e[3]], w = c[e[4]];
-      const S lower = at(2, x) * low[y][w] - at(2, y) * low[x][w] + at(2, w) * low[x][y];
-      const S term = top[c[e[0]]][c[e[1]]] * lower;
-      d += ((e[0] + e[1]) % 2 == 0) ? -term : term;
-    }
-    return d;
-  };
-  int cols[5] = {0, 1, 2, 3, 4};
-  const T delta = T(det(cols));
-  z.derived().resize(5);
-  for (int i = 0; i < 5; ++i) {
-    cols[i] = 5;
-    z(i) = T(det(cols));
-    cols[i] = i;
-  }
-  return delta;
-}
-
-/// Delta and Z = adj(M) N for one size, by the closed forms for q <= 5 (the SVD beyond).
+/// Delta and Z = adj(M) N for one size, by the closed forms for q <= 4 (the pivoted LU beyond).
 template <typename DM, typename DN, typename DZ>
 typename DM::Scalar mix_same_size(const Eigen::MatrixBase<DM>& m, const Eigen::MatrixBase<DN>& n,
                                   Eigen::MatrixBase<DZ>& z) {
   constexpr int Q = DM::RowsAtCompileTime;
   if constexpr (Q == Eigen::Dynamic) {
-    if (m.rows() == 5) return mix_by_minors5(m, n, z);
-    return m.rows() > 4 ? mix_by_svd(m, n, z) : mix_by_cofactors(m, n, z);
-  } else if constexpr (Q == 5) {
-    return mix_by_minors5(m, n, z);
+    return m.rows() > 4 ? mix_by_lu(m, n, z) : mix_by_cofactors(m, n, z);
   } else if constexpr (Q > 4) {
-    return mix_by_svd(m, n, z);
+    return mix_by_lu(m, n, z);
   } else {
     return mix_by_cofactors(m, n, z);
   }
@@ -373,6 +403,24 @@ auto mix(const Eigen::MatrixBase<DM>& m, const Eigen::MatrixBase<DN>& n) {
   Mixed<S, Q, MaxQ> out;
   out.delta = mix_into(m, n, out.z);
   return out;
+}
+
+/// Mixing of an upper-triangular R theta = zeta (the square-root extension's R; the strict lower
+/// part is not read): Delta = det R = prod R_ii and z = adj(R) zeta (resized to q) by
+/// detail::adjugate_upper, without a factorisation or a division, in double for float. Where R
+/// is exactly triangular this is mix(R, zeta), at O(q^2) instead of O(q^3).
+template <typename DM, typename DN, typename DZ>
+typename DM::Scalar mix_upper_triangular(const Eigen::MatrixBase<DM>& r,
+                                         const Eigen::MatrixBase<DN>& zeta,
+                                         Eigen::MatrixBase<DZ>& z) {
+  using S = typename DM::Scalar;
+  using W = detail::Wide<S>;
+  const int q = static_cast<int>(r.rows());
+  detail::WideColumn<DM> t(q);
+  const W det = detail::adjugate_upper<W>(r, zeta, t, t, q);
+  z.derived().resize(q);
+  for (int i = 0; i < q; ++i) z(i) = S(t(i));
+  return S(det);
 }
 
 /// Mixing of a symmetric 3 x 3 Psi given by its distinct entries (PackedKreisselmeier's order:

@@ -9,6 +9,8 @@
 #include <limits>
 #include <vector>
 
+#include <Eigen/LU>
+
 #include "cases.hpp"
 #include "drem/baselines/kalman.hpp"
 #include "sanitized.hpp"

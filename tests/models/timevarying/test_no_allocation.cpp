@@ -1,6 +1,6 @@
 // The timevarying model's update() allocates nothing: operator new is counted over whole runs of
-// the largest configuration (8 generator states and e(0): 9 banks, 9 x 9 mixing by the SVD
-// adjugate), of the paper's, with variable steps (new coefficients) and rejected samples.
+// the largest configuration (8 generator states and e(0): 9 banks, 9 x 9 mixing by the pivoted
+// LU), of the paper's, with variable steps (new coefficients) and rejected samples.
 #include <gtest/gtest.h>
 
 #include <cmath>

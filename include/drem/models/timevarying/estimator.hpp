@@ -13,7 +13,8 @@
 //      square-root form R theta(t_k) = zeta, exact at every sample:
 //      regression/square_root_kreisselmeier.hpp);
 //   3. mixing (the paper's eq. (8) and Remark 1): Delta = det(M), Z = adj(M) N by
-//      closed-form cofactors (Cramer's rule, u <= 4; an SVD adjugate beyond);
+//      closed-form cofactors (Cramer's rule, u <= 4; a pivoted LU beyond); the extension's
+//      triangular R by its own division-free adjugate (mix_upper_triangular, O(u^2));
 //   4. the finite-time estimator with the generator (the paper's Statement 2 in the xi-form,
 //      FiniteTime with G = diag(G_k, 0)): xi' = (G - k) xi + k Z / Delta, w' = -k w,
 //      from xi = 0, w = 1, stepped exactly; xi = (1 - w) theta at every sample, so the estimate
@@ -25,8 +26,8 @@
 //
 // Estimate: every a_k(t) with its generator's derivatives (theta), w, Delta and `converged`.
 // Time stamps are of type Time, double by default for every model (float for a target that must).
-// Memory is fixed at construction (capacities in config.hpp; sizeof(Estimator<double>) is 53 kB,
-// Estimator<float> 34 kB, mostly the banks' coefficients); update() neither allocates nor throws.
+// Memory is fixed at construction (capacities in config.hpp; sizeof(Estimator<double>) is 66 kB,
+// Estimator<float> 42 kB, mostly the banks' coefficients); update() neither allocates nor throws.
 // With Extension::none and as many banks as unknowns (the paper's settings) the stack Phi, Y is
 // mixed where the banks formed it (m() and n() are then the banks' phi() and y()).
 // Estimate::status (estimator/sample_status.hpp): first, accepted, out_of_range (the estimator
@@ -206,7 +207,7 @@ class Estimator {
       delta = mix_into(bank_.phi(), bank_.y(), z_);
     } else if (extend_) {
       accumulation_.step(gen_, bank_.phi(), bank_.y(), h);
-      delta = mix_into(accumulation_.r(), accumulation_.zeta(), z_);
+      delta = mix_upper_triangular(accumulation_.r(), accumulation_.zeta(), z_);
     } else {
       normal_equations_into(bank_.phi(), bank_.y(), m_, n_);
       delta = mix_into(m_, n_, z_);
