@@ -3,10 +3,16 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 
+#include <Eigen/Cholesky>
 #include "drem/regression/kreisselmeier.hpp"
 #include "drem/regression/mixing.hpp"
+
+#include "drem/estimator/generator.hpp"
 #include "drem/regression/regression.hpp"
+#include "drem/regression/square_root_kreisselmeier.hpp"
+#include "reference.hpp"
 
 namespace {
 
@@ -95,6 +101,67 @@ TEST(NormalEquations, every_run_time_row_count_matches_the_written_out_sums) {
   check_every_row_count<double, 8>();
   check_every_row_count<float, 8>();
   check_every_row_count<double, 12>();  // 9..12 rows: beyond the fixed-size dispatch
+}
+
+// The square-root extension along a generator: R^T R = M, R^T zeta = N and rss = the least-squares
+// residual, against the same recursion M_k = e^(-a h) F^T M F + h Phi^T Phi (N, and Y^T Y alike)
+// summed in long double. The generator mixes a polynomial, a sinusoid with offset (whose block
+// puts F below the diagonal: the carry's rotations) and an exponential; the steps vary, so F is
+// formed anew; a stack of 12 rows is folded in blocks of the row capacity.
+template <typename S>
+class SquareRootExtension : public ::testing::Test {};
+using ExtensionScalars = ::testing::Types<float, double>;
+TYPED_TEST_SUITE(SquareRootExtension, ExtensionScalars);
+
+TYPED_TEST(SquareRootExtension, r_and_zeta_are_the_square_root_of_the_accumulated_equations) {
+  using S = TypeParam;
+  using dremlib::test::LMat;
+  using dremlib::test::LVec;
+  constexpr int Max = 9;
+  dremlib::Generator<S, Eigen::Dynamic, Max> gen;
+  gen.add_polynomial(1).add_sinusoid(S(3)).add_exponential(S(-0.7));
+  const int u = gen.dim();  // 2 + 3 + 2
+  const S forgetting = S(0.5);
+  dremlib::SquareRootKreisselmeier<S, Eigen::Dynamic, Max> ext(u, forgetting);
+  LMat m = LMat::Zero(u, u);
+  LVec n = LVec::Zero(u);
+  long double yy = 0.0L;
+  std::mt19937_64 rng(41);
+  std::uniform_real_distribution<double> x(-1.0, 1.0);
+  const int rows = 12;
+  Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic, 0, 16, Max> phi(rows, u);
+  Eigen::Matrix<S, Eigen::Dynamic, 1, 0, 16, 1> y(rows);
+  Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic, 0, Max, Max> f(u, u);
+  double worst_m = 0, worst_n = 0, worst_rss = 0;
+  for (int k = 0; k < 400; ++k) {
+    const S h = S(k % 100 < 50 ? 1e-2 : 2.5e-2);
+    for (int i = 0; i < rows; ++i) {
+      y(i) = S(x(rng));
+      for (int j = 0; j < u; ++j) phi(i, j) = S(x(rng) * (j + 1));
+    }
+    ext.step(gen, phi, y, h);
+    gen.transition(-h, f);
+    const LMat fl = f.template cast<long double>();
+    const long double c = std::exp(-static_cast<long double>(forgetting) * h);
+    const LMat pl = phi.template cast<long double>();
+    const LVec yl = y.template cast<long double>();
+    m = c * fl.transpose() * m * fl + static_cast<long double>(h) * pl.transpose() * pl;
+    n = c * fl.transpose() * n + static_cast<long double>(h) * pl.transpose() * yl;
+    yy = c * yy + static_cast<long double>(h) * yl.squaredNorm();
+    const LMat r = ext.r().template cast<long double>();
+    for (int i = 0; i < u; ++i)
+      for (int j = 0; j < i; ++j) ASSERT_EQ(ext.r()(i, j), S(0)) << "R is upper triangular";
+    const LVec zeta = ext.zeta().template cast<long double>();
+    worst_m = std::max(worst_m, static_cast<double>((r.transpose() * r - m).norm() / m.norm()));
+    worst_n = std::max(worst_n, static_cast<double>((r.transpose() * zeta - n).norm() / n.norm()));
+    const long double rss = yy - n.dot(m.ldlt().solve(n));
+    worst_rss = std::max(worst_rss, static_cast<double>(std::abs(ext.rss() - rss) / yy));
+  }
+  // Rounding accumulates over the 400 steps: measured 1.4e-5 (float), 1.9e-14 (double).
+  const double tol = 1000.0 * std::numeric_limits<S>::epsilon();
+  EXPECT_LT(worst_m, tol);
+  EXPECT_LT(worst_n, tol);
+  EXPECT_LT(worst_rss, tol);
 }
 
 }  // namespace
