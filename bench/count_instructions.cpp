@@ -69,6 +69,12 @@ constexpr Entry kWorkloads[] = {
     {"mechanical_update_viscous_axis/double", run_model<AxisUpdate<double, Friction::viscous>>},
     {"mechanical_update_coulomb/double", run_model<AxisUpdate<double, Friction::coulomb>>},
     {"mechanical_update_asymmetric/double", run_model<AxisUpdate<double, Friction::asymmetric>>},
+    {"mechanical_update_viscous_axis_no_error_bars/double",
+     run_model<AxisUpdate<double, Friction::viscous, false>>},
+    {"mechanical_update_coulomb_no_error_bars/double",
+     run_model<AxisUpdate<double, Friction::coulomb, false>>},
+    {"mechanical_update_asymmetric_no_error_bars/double",
+     run_model<AxisUpdate<double, Friction::asymmetric, false>>},
 #endif
 };
 }  // namespace

@@ -149,8 +149,9 @@ class MechanicalUpdate {
 /// model on a simulated axis that reverses 43 times in 20 s (sim/axis.hpp: j = 2e-4,
 /// f = 1.2e-3, f_c = 0.02, tau_L = 0.008, driven by sim::reversing_torque)
 /// at 1 kHz: warm-up over [0, 10) s, replay of [10, 20) s. The viscous model on the same samples
-/// is the reference of the friction models' cost.
-template <typename S, mechanical::Friction F>
+/// is the reference of the friction models' cost. ErrorBars = false turns the error bars'
+/// per-sample part off (`Config::drem.error_bars`; callgrind only: `*_no_error_bars`).
+template <typename S, mechanical::Friction F, bool ErrorBars = true>
 class AxisUpdate {
  public:
   AxisUpdate() : est_(config()) {
@@ -174,6 +175,7 @@ class AxisUpdate {
   static mechanical::Config<S> config() {
     mechanical::Config<S> c;
     c.friction = F;
+    c.drem.error_bars = ErrorBars;
     return c;
   }
   mechanical::Estimator<S> est_;
