@@ -168,9 +168,10 @@ TYPED_TEST(Mixing, mix_gives_z_equal_delta_times_theta) {
 }
 
 // q = 5..8 are mixed by the pivoted LU (fixed and runtime size alike): Delta and Z = adj(M) N as
-// brute force gives them, for regular, scaled and singular (rank q-1 and q-2) M.
+// long-double cofactors give them (test::pivoted_adj: the cofactor expansion of an 8 x 8 takes
+// seconds under the sanitizers), for regular, scaled and singular (rank q-1 and q-2) M.
 template <typename S, int Q>
-void expect_lu_mixing_matches_brute_force(std::mt19937_64& rng) {
+void expect_lu_mixing_matches_cofactors(std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int rep = 0; rep < 12; ++rep) {
     const int rank = rep % 3 == 0 ? Q : rep % 3 == 1 ? Q - 1 : Q - 2;
@@ -187,8 +188,8 @@ void expect_lu_mixing_matches_brute_force(std::mt19937_64& rng) {
     Eigen::Matrix<S, Q, 1> n;
     for (int i = 0; i < Q; ++i) n(i) = S(u(rng));
     const auto ref = m.template cast<long double>().eval();
-    const long double det_ref = dremlib::test::brute_det(ref);
-    const auto z_ref = (dremlib::test::brute_adj(ref) * n.template cast<long double>()).eval();
+    const long double det_ref = dremlib::test::pivoted_det(ref);
+    const auto z_ref = (dremlib::test::pivoted_adj(ref) * n.template cast<long double>()).eval();
     const Eigen::Matrix<S, Q, Q> fixed = m;
     const auto a = dremlib::mix(fixed, n);
     const auto b = dremlib::mix(m, Eigen::Matrix<S, Eigen::Dynamic, 1, 0, 8, 1>(n));
@@ -204,13 +205,13 @@ void expect_lu_mixing_matches_brute_force(std::mt19937_64& rng) {
   }
 }
 
-TYPED_TEST(Mixing, q_5_to_8_mix_by_lu_as_brute_force_including_singular_matrices) {
+TYPED_TEST(Mixing, q_5_to_8_mix_by_lu_as_long_double_cofactors_including_singular_matrices) {
   using S = TypeParam;
   std::mt19937_64 rng(23);
-  expect_lu_mixing_matches_brute_force<S, 5>(rng);
-  expect_lu_mixing_matches_brute_force<S, 6>(rng);
-  expect_lu_mixing_matches_brute_force<S, 7>(rng);
-  expect_lu_mixing_matches_brute_force<S, 8>(rng);
+  expect_lu_mixing_matches_cofactors<S, 5>(rng);
+  expect_lu_mixing_matches_cofactors<S, 6>(rng);
+  expect_lu_mixing_matches_cofactors<S, 7>(rng);
+  expect_lu_mixing_matches_cofactors<S, 8>(rng);
 }
 
 // Ill-conditioned M = U diag(s) V^T (U, V random orthogonal; s in [0.5, 2] but the last, 1/cond,
@@ -262,9 +263,9 @@ TYPED_TEST(Mixing, lu_mixing_is_accurate_against_long_double_cofactors_up_to_con
 }
 
 // An upper-triangular R (the square-root extension's form) is mixed without a factorisation:
-// Delta = prod R_ii and Z = adj(R) zeta as brute force gives them, with zero pivots (rank q-1,
-// q-2) and entries of different sizes; the strict lower part is not read.
-TYPED_TEST(Mixing, upper_triangular_mixing_matches_brute_force_including_zero_pivots) {
+// Delta = prod R_ii and Z = adj(R) zeta as long-double cofactors give them, with zero pivots
+// (rank q-1, q-2) and entries of different sizes; the strict lower part is not read.
+TYPED_TEST(Mixing, upper_triangular_mixing_matches_cofactors_including_zero_pivots) {
   using S = TypeParam;
   std::mt19937_64 rng(37);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -283,9 +284,9 @@ TYPED_TEST(Mixing, upper_triangular_mixing_matches_brute_force_including_zero_pi
       Eigen::Matrix<S, Eigen::Dynamic, 1, 0, 8, 1> z;
       const S delta = dremlib::mix_upper_triangular(noisy, zeta, z);
       const auto ref = r.template cast<long double>().eval();
-      const long double det_ref = dremlib::test::brute_det(ref);
+      const long double det_ref = dremlib::test::pivoted_det(ref);
       const dremlib::test::LVec z_ref =
-          dremlib::test::brute_adj(ref) * zeta.template cast<long double>();
+          dremlib::test::pivoted_adj(ref) * zeta.template cast<long double>();
       ASSERT_EQ(z.size(), q);
       EXPECT_NEAR(static_cast<double>(delta), static_cast<double>(det_ref), tol<S>(r, q) + 1e-300)
           << "q " << q << " rep " << rep;

@@ -331,13 +331,31 @@ class Estimator {
       }
     }
     if (p > 0) {
-      r_inv_.setIdentity();
-      accumulation_.r().topLeftCorner(p, p).template triangularView<Eigen::Upper>().solveInPlace(
-          r_inv_.topLeftCorner(p, p));
-      m_.topLeftCorner(p, p).noalias() =
-          r_inv_.topLeftCorner(p, p) * r_inv_.topLeftCorner(p, p).transpose();  // M^-1
-      for (int i = 0; i < p; ++i) {
-        const S v = m_.row(i).head(p).dot(b_.topLeftCorner(p, p) * m_.col(i).head(p));
+      // Written out over p x p (p <= 9): R^-1, M^-1 = R^-1 R^-T and the diagonal of M^-1 B M^-1.
+      const auto& r = accumulation_.r();
+      for (int j = 0; j < p; ++j) {  // R^-1 (upper triangular), column j by back substitution
+        for (int i = p - 1; i > j; --i) r_inv_(i, j) = S(0);
+        for (int i = j; i >= 0; --i) {
+          S v = i == j ? S(1) : S(0);
+          for (int k = i + 1; k <= j; ++k) v -= r(i, k) * r_inv_(k, j);
+          r_inv_(i, j) = v / r(i, i);
+        }
+      }
+      for (int i = 0; i < p; ++i) {  // M^-1 = R^-1 R^-T (symmetric)
+        for (int j = i; j < p; ++j) {
+          S v = S(0);
+          for (int k = j; k < p; ++k) v += r_inv_(i, k) * r_inv_(j, k);
+          m_(i, j) = v;
+          m_(j, i) = v;
+        }
+      }
+      for (int i = 0; i < p; ++i) {  // (M^-1 B M^-1)_ii
+        S v = S(0);
+        for (int a = 0; a < p; ++a) {
+          S w = S(0);
+          for (int c = 0; c < p; ++c) w += b_(a, c) * m_(c, i);
+          v += m_(a, i) * w;
+        }
         n_(i) = v >= S(0) ? std::sqrt(v) : nan;
       }
     }
