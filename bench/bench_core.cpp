@@ -20,6 +20,7 @@ void run(benchmark::State& state) {
 }
 BENCHMARK(run<dremlib::bench::GenericDremP3<double>>)->Name("generic_drem_p3/double");
 BENCHMARK(run<dremlib::bench::GenericDremP3<float>>)->Name("generic_drem_p3/float");
+BENCHMARK(run<dremlib::bench::EulerDremP3<double>>)->Name("euler_drem_p3/double");
 
 using dremlib::bench::run_model;
 BENCHMARK(run_model<dremlib::bench::PmsmUpdate<double>>)->Name("pmsm_update/double");

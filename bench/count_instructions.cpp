@@ -50,6 +50,7 @@ constexpr Entry kWorkloads[] = {
 #else
     {"generic_drem_p3/double", run<GenericDremP3<double>>},
     {"generic_drem_p3/float", run<GenericDremP3<float>>},
+    {"euler_drem_p3/double", run<EulerDremP3<double>>},
     {"pmsm_update/double", run_model<PmsmUpdate<double>>},
     {"pmsm_update/float", run_model<PmsmUpdate<float>>},
     {"pmsm_update_defaults/double", run_model<PmsmUpdate<double, false>>},
