@@ -8,12 +8,32 @@
 extern "C" std::uint32_t drem_stack_high_water();
 
 namespace {
+// SysTick (Armv7-M): 24 bits counting down at the processor clock; qemu -icount shift=0 runs
+// that clock from the instructions executed. Started without its interrupt.
+volatile std::uint32_t& syst(std::uintptr_t address) {
+  return *reinterpret_cast<volatile std::uint32_t*>(address);
+}
+void start_systick() {
+  syst(0xE000E014u) = 0xFFFFFFu;  // SYST_RVR: the longest period
+  syst(0xE000E018u) = 0u;         // SYST_CVR: reload now
+  syst(0xE000E010u) = 5u;         // SYST_CSR: enabled, processor clock, no interrupt
+}
+
 struct SemihostSink {
   void line(const char* s) { dremlib::embedded::write(s); }
+  std::uint32_t ticks() const { return 0xFFFFFFu - (syst(0xE000E018u) & 0xFFFFFFu); }
 };
+
+// Ticks of a loop of 2 n instructions (subs, bne): the instructions per tick of this run.
+std::uint32_t calibration_ticks(const SemihostSink& sink, std::uint32_t n) {
+  const std::uint32_t t0 = sink.ticks();
+  __asm__ volatile("1: subs %0, %0, #1\n\tbne 1b" : "+r"(n) : : "cc");
+  return (sink.ticks() - t0) & 0xFFFFFFu;
+}
 }  // namespace
 
 extern "C" int app_main() {
+  start_systick();
   SemihostSink sink;
   const int rc = dremlib::embedded::run_program(sink);
   char buf[48] = "stack_bytes ";
@@ -21,5 +41,11 @@ extern "C" int app_main() {
   *p++ = '\n';
   *p = '\0';
   sink.line(buf);
+  constexpr std::uint32_t loop = 1000000;  // 2e6 instructions
+  char cal[64] = "calibration 2000000 ";
+  p = dremlib::embedded::put_uint(cal + 20, calibration_ticks(sink, loop));
+  *p++ = '\n';
+  *p = '\0';
+  sink.line(cal);
   return rc;
 }

@@ -4,6 +4,11 @@
 Each line is "k v1 v2 ..." with every value a float's bit pattern in hex. Both runs must report
 the same samples; values must agree within --rtol (relative to max(1, |host value|)). Prints the
 largest difference found, in ulps and relative.
+
+The target also reports what its updates cost: "cost NAME updates total worst worst_after_warm"
+in SysTick ticks, and "calibration INSTRUCTIONS TICKS" for a loop of known length; under qemu's
+-icount shift=0 the ticks follow the instructions executed, so these give Thumb instructions per
+update. --budget NAME=N fails the comparison when NAME's mean exceeds N instructions per update.
 """
 import argparse
 import struct
@@ -19,6 +24,8 @@ def parse(path):
                 continue
             if parts[0].isdigit():
                 rows[int(parts[0])] = [struct.unpack(">f", bytes.fromhex(p))[0] for p in parts[1:]]
+            elif parts[0] == "cost":
+                extra.setdefault("cost", []).append(parts[1:])
             else:
                 extra[parts[0]] = parts[1:]
     return rows, extra
@@ -29,6 +36,8 @@ def main():
     ap.add_argument("target")
     ap.add_argument("host")
     ap.add_argument("--rtol", type=float, default=1e-5)
+    ap.add_argument("--budget", action="append", default=[],
+                    help="NAME=N: at most N instructions per update on average")
     args = ap.parse_args()
     target, extra = parse(args.target)
     host, _ = parse(args.host)
@@ -50,7 +59,25 @@ def main():
              if worst_at else ""))
     if "stack_bytes" in extra:
         print(f"compare: target stack high-water mark {extra['stack_bytes'][0]} bytes")
-    return 0 if worst <= args.rtol else 1
+    ok = worst <= args.rtol
+    budgets = dict(b.split("=") for b in args.budget)
+    if budgets and ("calibration" not in extra or "cost" not in extra):
+        print("compare: the target reported no costs", file=sys.stderr)
+        return 1
+    if "calibration" in extra:
+        instructions, ticks = (int(x) for x in extra["calibration"])
+        per_tick = instructions / ticks
+        print(f"compare: {per_tick:g} instructions per SysTick tick (a loop of {instructions})")
+        for name, updates, total, worst_all, worst_warm in extra.get("cost", []):
+            mean = int(total) / int(updates) * per_tick
+            print(f"compare: {name}: {mean:.0f} Thumb instructions per update on average, "
+                  f"at most {int(worst_warm) * per_tick:.0f} after the first 1000 updates "
+                  f"({int(worst_all) * per_tick:.0f} in all), over {updates} updates")
+            if name in budgets and mean > float(budgets[name]):
+                print(f"compare: {name}: {mean:.0f} instructions per update, over the budget of "
+                      f"{budgets[name]}", file=sys.stderr)
+                ok = False
+    return 0 if ok else 1
 
 
 if __name__ == "__main__":

@@ -1,5 +1,6 @@
 // The embedded program's computation built for the host (float), printing the same lines the
 // target prints through semihosting, for the comparison in compare.cmake.
+#include <cstdint>
 #include <cstdio>
 
 #include "program.hpp"
@@ -7,6 +8,7 @@
 namespace {
 struct StdoutSink {
   void line(const char* s) { std::fputs(s, stdout); }
+  std::uint32_t ticks() const { return 0; }  // the host counts nothing
 };
 }  // namespace
 

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Cross-builds the embedded program for Cortex-M4F, runs it under qemu-system-arm (MPS2 AN386,
-# semihosting), runs the same computation in the host float build, and compares the two.
+# semihosting, -icount shift=0: the virtual clock, and with it SysTick, advances with the
+# instructions executed), runs the same computation in the host float build, compares the two,
+# and holds the target's instructions per update within their budgets.
 # usage: run.sh SOURCE_DIR WORK_DIR RECORDER HOST_PROGRAM
 set -euo pipefail
 src=$1 work=$2 recorder=$3 host=$4
@@ -12,7 +14,10 @@ cmake -S "$src/embedded" -B "$work/build" -DCMAKE_TOOLCHAIN_FILE="$src/cmake/arm
 cmake --build "$work/build" > "$work/build.log" 2>&1 || { cat "$work/build.log"; exit 1; }
 grep -E "FLASH|RAM" "$work/build.log" || true
 arm-none-eabi-size -A "$work/build/drem_m4" | grep -E "^\.(text|rodata|data|bss|stack) "
-timeout 300 qemu-system-arm -M mps2-an386 -nographic -monitor none -serial none \
+timeout 300 qemu-system-arm -M mps2-an386 -icount shift=0 -nographic -monitor none -serial none \
   -semihosting-config enable=on,target=native -kernel "$work/build/drem_m4" > "$work/target.txt" 2>&1
 "$host" > "$work/host.txt"
-/usr/bin/python3 "$src/tests/embedded/compare.py" "$work/target.txt" "$work/host.txt"
+# Budgets: the measured means (5613 and 6762 instructions per update, docs/performance.md) and
+# about 10 % for the compiler's and the code's drift; a regression beyond fails the test.
+/usr/bin/python3 "$src/tests/embedded/compare.py" "$work/target.txt" "$work/host.txt" \
+  --budget surface=6200 --budget salient=7450
