@@ -60,7 +60,14 @@ def main():
     if "stack_bytes" in extra:
         print(f"compare: target stack high-water mark {extra['stack_bytes'][0]} bytes")
     ok = worst <= args.rtol
-    budgets = dict(b.split("=") for b in args.budget)
+    budgets = {}
+    for b in args.budget:
+        name, _, value = b.partition("=")
+        try:
+            budgets[name] = float(value)
+        except ValueError:
+            print(f"compare: --budget {b!r}: expected NAME=N, N a number", file=sys.stderr)
+            return 2
     if budgets and ("calibration" not in extra or "cost" not in extra):
         print("compare: the target reported no costs", file=sys.stderr)
         return 1
@@ -73,9 +80,9 @@ def main():
             print(f"compare: {name}: {mean:.0f} Thumb instructions per update on average, "
                   f"at most {int(worst_warm) * per_tick:.0f} after the first 1000 updates "
                   f"({int(worst_all) * per_tick:.0f} in all), over {updates} updates")
-            if name in budgets and mean > float(budgets[name]):
+            if name in budgets and mean > budgets[name]:
                 print(f"compare: {name}: {mean:.0f} instructions per update, over the budget of "
-                      f"{budgets[name]}", file=sys.stderr)
+                      f"{budgets[name]:.0f}", file=sys.stderr)
                 ok = False
     return 0 if ok else 1
 

@@ -200,13 +200,13 @@ typename D::Scalar lu_adjugate(const Eigen::MatrixBase<D>& m, R* r) {
     e.resize(q, 0);
   }
   const W sign = lu_in_place(a, e);
-  WideColumn<D> t(q), col(q);
   W det = sign;
   for (int i = 0; i < q; ++i) det *= a(i, i);
   if (r != nullptr) {
+    WideColumn<D> t(q);
     for (int j = 0; j < q; ++j) {
-      adjugate_upper<W>(a, e.col(j), t, col, q);
-      for (int i = 0; i < q; ++i) (*r)(i, j) = S(sign * col(i));
+      adjugate_upper<W>(a, e.col(j), t, t, q);
+      for (int i = 0; i < q; ++i) (*r)(i, j) = S(sign * t(i));
     }
   }
   return S(det);
@@ -309,22 +309,31 @@ struct Mixed {
 
 namespace detail {
 
+/// Delta = sign det U and z = sign adj(U) y (resized to q) for the upper triangle of u, in the
+/// working type of S = the scalar of z: the triangular mixing and the last step of the LU's.
+template <typename DU, typename DY, typename DZ>
+typename DZ::Scalar mix_upper_into(const Eigen::MatrixBase<DU>& u, const Eigen::MatrixBase<DY>& y,
+                                   Eigen::MatrixBase<DZ>& z, Wide<typename DZ::Scalar> sign) {
+  using S = typename DZ::Scalar;
+  using W = Wide<S>;
+  const int q = static_cast<int>(u.rows());
+  Eigen::Matrix<W, DU::RowsAtCompileTime, 1, 0, DU::MaxRowsAtCompileTime, 1> t(q);
+  const W det = adjugate_upper<W>(u, y, t, t, q);
+  z.derived().resize(q);
+  for (int i = 0; i < q; ++i) z(i) = S(sign * t(i));
+  return S(sign * det);
+}
+
 /// Delta and Z = adj(M) N for q > 4 from one pivoted LU of M with N carried along:
 /// Z = sign(P) adj(U) (L^-1 P N).
 template <typename DM, typename DN, typename DZ>
 typename DM::Scalar mix_by_lu(const Eigen::MatrixBase<DM>& m, const Eigen::MatrixBase<DN>& n,
                               Eigen::MatrixBase<DZ>& z) {
-  using S = typename DM::Scalar;
-  using W = Wide<S>;
-  const int q = static_cast<int>(m.rows());
+  using W = Wide<typename DM::Scalar>;
   WideCopy<DM> a = m.template cast<W>();
   WideColumn<DM> b = n.template cast<W>();
   const W sign = lu_in_place(a, b);
-  WideColumn<DM> t(q);
-  const W det = adjugate_upper<W>(a, b, t, t, q);
-  z.derived().resize(q);
-  for (int i = 0; i < q; ++i) z(i) = S(sign * t(i));
-  return S(sign * det);
+  return mix_upper_into(a, b, z, sign);
 }
 
 /// Delta and Z = adj(M) N for q <= 4 by the closed forms, Delta from the first column's Laplace
@@ -413,14 +422,7 @@ template <typename DM, typename DN, typename DZ>
 typename DM::Scalar mix_upper_triangular(const Eigen::MatrixBase<DM>& r,
                                          const Eigen::MatrixBase<DN>& zeta,
                                          Eigen::MatrixBase<DZ>& z) {
-  using S = typename DM::Scalar;
-  using W = detail::Wide<S>;
-  const int q = static_cast<int>(r.rows());
-  detail::WideColumn<DM> t(q);
-  const W det = detail::adjugate_upper<W>(r, zeta, t, t, q);
-  z.derived().resize(q);
-  for (int i = 0; i < q; ++i) z(i) = S(t(i));
-  return S(det);
+  return detail::mix_upper_into(r, zeta, z, detail::Wide<typename DZ::Scalar>(1));
 }
 
 /// Mixing of a symmetric 3 x 3 Psi given by its distinct entries (PackedKreisselmeier's order:

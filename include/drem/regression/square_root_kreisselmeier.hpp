@@ -120,7 +120,9 @@ class SquareRootKreisselmeier {
   S time() const { return time_; }
 
  private:
-  static constexpr int block_rows = MaxQ == Eigen::Dynamic ? 16 : MaxQ;
+  // Unknowns (and rows folded at a time) the fixed arrays below hold.
+  static constexpr int cap = MaxQ == Eigen::Dynamic ? 16 : MaxQ;
+  static constexpr int block_rows = cap;
 
   // sqrt(x^2 + y^2): directly where the squares can neither overflow nor underflow (|x|, |y| in
   // [1e-150, 1e150] in double, [1e-18, 1e18] in float), std::hypot (several times the cost)
@@ -134,16 +136,18 @@ class SquareRootKreisselmeier {
   static constexpr S small = std::is_same_v<S, float> ? S(1e-18) : S(1e-150);
 
   // The nonzero entries of F = exp(-G h), column by column (the generator's blocks make F sparse),
-  // and whether any lies below the diagonal.
+  // the lowest row each column reaches, and whether any lies below the diagonal.
   void index_transition() {
     lower_ = false;
     int n = 0;
     for (int j = 0; j < u_; ++j) {
       start_[j] = n;
+      deepest_[j] = -1;
       for (int k = 0; k < u_; ++k) {
         if (f_(k, j) == S(0)) continue;
         nz_row_[n] = k;
         nz_value_[n++] = f_(k, j);
+        deepest_[j] = k;
         lower_ = lower_ || k > j;
       }
     }
@@ -154,8 +158,7 @@ class SquareRootKreisselmeier {
   // rotations for what lies below the diagonal (only a sinusoid's block puts anything there).
   void carry() {
     for (int j = 0; j < u_; ++j) {
-      int deepest = -1;  // the lowest row of column j that R F can fill
-      for (int e = start_[j]; e < start_[j + 1]; ++e) deepest = std::max(deepest, nz_row_[e]);
+      const int deepest = deepest_[j];  // the lowest row of column j that R F can fill
       for (int i = 0; i <= deepest; ++i) {
         S v = S(0);
         for (int e = start_[j]; e < start_[j + 1]; ++e) {
@@ -246,9 +249,9 @@ class SquareRootKreisselmeier {
   Matrix<S, block_rows, Q, block_rows, MaxQ> rows_;
   S rhs_[block_rows] = {}, v_[block_rows] = {};
   // F's nonzero entries by column: rows nz_row_[start_[j] .. start_[j+1]), values nz_value_.
-  int start_[(MaxQ == Eigen::Dynamic ? 16 : MaxQ) + 1] = {};
-  int nz_row_[(MaxQ == Eigen::Dynamic ? 16 : MaxQ) * (MaxQ == Eigen::Dynamic ? 16 : MaxQ)] = {};
-  S nz_value_[(MaxQ == Eigen::Dynamic ? 16 : MaxQ) * (MaxQ == Eigen::Dynamic ? 16 : MaxQ)] = {};
+  int start_[cap + 1] = {}, deepest_[cap] = {};
+  int nz_row_[cap * cap] = {};
+  S nz_value_[cap * cap] = {};
   bool lower_ = false;
   S f_h_ = S(-1), c_h_ = S(-1), c_ = S(1);
   S rss_ = S(0), time_ = S(0);
