@@ -9,7 +9,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(DREM_SAMPLES_INC "" CACHE FILEPATH "Recorded samples (a C++ include written by the host)")
 find_path(EIGEN3_INCLUDE_DIR Eigen/Core PATHS /usr/include/eigen3 NO_CMAKE_FIND_ROOT_PATH REQUIRED)
 
-# DREM_PROFILE_PART (0..3, empty: the comparison program): the profile program of one part
+# DREM_PROFILE_PART (0..4, empty: the comparison program): the profile program of one part
 # (profile.cpp) over DREM_PROFILE_SAMPLES samples, counted from DREM_PROFILE_FROM, for
 # tests/embedded/profile.sh.
 set(DREM_PROFILE_PART "" CACHE STRING "Build profile.cpp for this part instead of main.cpp")

@@ -4,8 +4,12 @@
 // drem_profile_mark() before the update of sample DREM_PROFILE_FROM and after the last, so that
 // an execution trace between the two marks holds those updates alone (the start-up's left out).
 // DREM_PROFILE_PART: 0 update() of the surface model, 1 of the salient one, 2 the surface model's
-// update_filters alone (the interrupt half), 3 update_filters then update_estimate.
+// update_filters alone (the interrupt half), 3 update_filters then update_estimate, 4
+// update_filters alone with float time stamps (Estimator<float, 4, 4, float>: the interrupt half
+// without the software double arithmetic of double stamps, this core's FPU being single
+// precision).
 #include <cstdint>
+#include <type_traits>
 
 #include "program.hpp"
 #include "semihosting.hpp"
@@ -33,17 +37,18 @@ extern "C" int app_main() {
   dremlib::pmsm::Config<S> cfg;
   cfg.pole_pairs = 5;
   cfg.salient = DREM_PROFILE_PART == 1;
-  static dremlib::pmsm::Estimator<S> est(cfg);
+  using Time = std::conditional_t<DREM_PROFILE_PART == 4, float, double>;
+  static dremlib::pmsm::Estimator<S, 4, 4, Time> est(cfg);
   // The time stamps before the loop: k / rate is a software double division on this core, the
   // caller's and not the estimator's.
-  static double t[DREM_PROFILE_SAMPLES];
-  for (int k = 0; k < DREM_PROFILE_SAMPLES; ++k) t[k] = k / samples::rate;
+  static Time t[DREM_PROFILE_SAMPLES];
+  for (int k = 0; k < DREM_PROFILE_SAMPLES; ++k) t[k] = Time(k / samples::rate);
   // SysTick over the counted updates, against which the trace's reader checks its own count.
   dremlib::embedded::start_systick();
   std::uint32_t t0 = 0;
   for (int k = 0; k < DREM_PROFILE_SAMPLES; ++k) {
     const float* d = samples::data[k];
-    const dremlib::pmsm::Sample<S> s{t[k], d[0], d[1], d[2], d[3], d[4]};
+    const dremlib::pmsm::Sample<S, Time> s{t[k], d[0], d[1], d[2], d[3], d[4]};
     if (k == DREM_PROFILE_FROM) {
       t0 = dremlib::embedded::systick_ticks();
       drem_profile_mark();
@@ -63,5 +68,7 @@ extern "C" int app_main() {
   *p = '\0';
   dremlib::embedded::write(line);
   // The estimate, so that nothing above is optimised away.
-  return std::isfinite(est.estimate().R) || DREM_PROFILE_PART == 2 ? 0 : 1;
+  // (update_filters alone publishes none.)
+  constexpr bool filters_alone = DREM_PROFILE_PART == 2 || DREM_PROFILE_PART == 4;
+  return std::isfinite(est.estimate().R) || filters_alone ? 0 : 1;
 }

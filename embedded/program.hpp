@@ -11,9 +11,9 @@
 // surface model by its two halves (update_filters, update_estimate, both every sample), each
 // timed ("cost surface_filters", "cost surface_estimate"), its estimate held to update()'s bit for
 // bit ("split_mismatches N", which must be 0) and the interrupt half's stack measured
-// ("filters_stack_bytes N"); a fourth, with float time stamps, gives the interrupt half's cost
-// without software double ("cost surface_filters_float_time"), and the cosine and sine of the
-// electrical angle are timed alone ("cost cosf_sinf").
+// ("filters_stack_bytes N"); and the cosine and sine of the electrical angle are timed alone
+// ("cost cosf_sinf"). (What the interrupt half costs with float time stamps, without the
+// software double, is the profile's: embedded/profile.cpp.)
 #pragma once
 
 #include <cmath>
@@ -102,12 +102,9 @@ int run_program(Sink& sink) {
   static pmsm::Estimator<S> split(cfg);
   cfg.salient = true;
   static pmsm::Estimator<S> salient(cfg);
-  // What two of the interrupt half's parts cost on this core: the same halves with float time
-  // stamps (the FPU is single precision: double is software), and the cosine and sine of the
-  // electrical angle (newlib's), which a drive's FOC has computed already.
-  cfg.salient = false;
-  static pmsm::Estimator<S, 4, 4, float> float_time(cfg);
-  Cost float_time_cost, trig_cost;
+  // What the cosine and sine of the electrical angle cost on this core (newlib's), which a
+  // drive's FOC has computed already.
+  Cost trig_cost;
   float trig_sum = 0.0f;  // used below, so that the calls are kept
   char buf[160];
   bool finite = true;
@@ -139,17 +136,16 @@ int run_program(Sink& sink) {
     filters_cost.add(k, (t4 - t3) & mask);
     estimate_cost.add(k, (t6 - t5) & mask);
     if (!same_bits(split.estimate(), e)) ++mismatches;
-    const pmsm::Sample<S, float> sf{float(k) / float(samples::rate), d[0], d[1], d[2], d[3], d[4]};
+    // Through volatile variables, so that the compiler keeps the two calls between the counter's
+    // reads (they are pure: it may move them otherwise).
+    static volatile float trig_in, trig_out;
+    trig_in = float(cfg.pole_pairs) * d[0];
     const std::uint32_t t7 = sink.ticks();
-    float_time.update_filters(sf);
+    const float electrical = trig_in;
+    trig_out = std::cos(electrical) + std::sin(electrical);
     const std::uint32_t t8 = sink.ticks();
-    float_time.update_estimate();
-    const float electrical = float(cfg.pole_pairs) * d[0];
-    const std::uint32_t t9 = sink.ticks();
-    trig_sum += std::cos(electrical) + std::sin(electrical);
-    const std::uint32_t t10 = sink.ticks();
-    float_time_cost.add(k, (t8 - t7) & mask);
-    trig_cost.add(k, (t10 - t9) & mask);
+    trig_sum += trig_out;
+    trig_cost.add(k, (t8 - t7) & mask);
     if (k % 1000 == 999 || k == samples::count - 1) {
       const S v[13] = {e.R,   e.L,   e.lambda_m, e.j, e.f, e.tau_L, q.R,
                        q.L_d, q.L_q, q.lambda_m, q.j, q.f, q.tau_L};
@@ -169,7 +165,6 @@ int run_program(Sink& sink) {
   put_cost(sink, "surface_filters", samples::count, filters_cost);
   put_cost(sink, "surface_estimate", samples::count, estimate_cost);
   finite = finite && std::isfinite(trig_sum);
-  put_cost(sink, "surface_filters_float_time", samples::count, float_time_cost);
   put_cost(sink, "cosf_sinf", samples::count, trig_cost);
   put_count(sink, "split_mismatches", mismatches);
   put_count(sink, "filters_stack_bytes", filters_stack);

@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # The Cortex-M4F instruction profile of docs/performance.md: builds embedded/profile.cpp for each
 # part of the PMSM estimator (update() of the surface and the salient model, the surface model's
-# update_filters alone and with update_estimate), runs each under qemu with its execution trace
-# (-d in_asm,exec,nochain), counts the instructions of the updates of samples 8000 to 8200 (0.4 s
-# of the drive: both stages running) by class and by drem source (tests/embedded/profile.py, which
-# checks its count against SysTick's), and prints the tables. Not part of scripts/test (about
-# three and a half minutes; the trace of one part is about 1 GB, deleted once read).
+# update_filters alone and with update_estimate, and update_filters alone with float time
+# stamps), runs each under qemu with its execution trace (-d in_asm,exec,nochain), counts the
+# instructions of the updates of samples 8000 to 8200 (0.4 s of the drive: both stages running)
+# by class and by drem source (tests/embedded/profile.py, which checks its count against
+# SysTick's), and prints the tables. Not part of scripts/test (about
+# four and a half minutes; the trace of one part is about 1 GB, deleted once read).
 # usage: tests/embedded/profile.sh [BUILD_DIR]   (BUILD_DIR: a host build with the embedded test's
 #        recorded samples, default build/release; run `ctest --preset release -R embedded` first)
 set -euo pipefail
@@ -15,9 +16,10 @@ samples="$build/tests/embedded/m4/samples.inc"
 [ -f "$samples" ] || { echo "profile: no $samples (run the embedded test first)" >&2; exit 1; }
 work="$build/tests/embedded/profile"
 mkdir -p "$work"
-names=("update, surface" "update, salient" "update_filters" "update_filters + update_estimate")
+names=("update, surface" "update, salient" "update_filters" "update_filters + update_estimate"
+  "update_filters, float time")
 jsons=()
-for part in 0 1 2 3; do
+for part in 0 1 2 3 4; do
   dir="$work/part$part"
   cmake -S "$src/embedded" -B "$dir" -DCMAKE_TOOLCHAIN_FILE="$src/cmake/arm-none-eabi.cmake" \
     -DCMAKE_BUILD_TYPE=Release -DDREM_SAMPLES_INC="$samples" -DDREM_PROFILE_PART=$part \

@@ -15,5 +15,6 @@ if(TARGET drem::sim)
   target_link_libraries(drem_pmsm_figures PRIVATE drem::sim drem_warnings)
 endif()
 
-# Both models (pmsm and mechanical) compile and run without exceptions or RTTI.
-drem_add_no_exceptions_rtti_check(pmsm no_exceptions_rtti.cpp)
+# pmsm.compiles_and_runs_without_exceptions_or_rtti is the host build of the embedded program
+# (tests/embedded: the surface and salient models and the interrupt split, in float, the
+# embedded target's type, built with -fno-exceptions -fno-rtti).

@@ -806,15 +806,29 @@ class Estimator {
 
 // The project's own build compiles the common instances once (src/instances/mechanical.cpp) and
 // defines DREM_PREBUILT_INSTANCES for its targets, so that each translation unit that uses the
-// estimator does not compile the per-sample update again (docs/testing.md). A translation unit
-// built without exceptions (the no-exceptions checks) compiles its own, as any user's does.
+// estimator does not compile the per-sample update again (docs/testing.md). Only update() is
+// declared, the one member out of the class: the members defined in the class are inline and
+// compiled where they are used all the same, and an instance of the whole class would compile
+// the interrupt split's halves (filter, advance) for every friction model, which only the PMSM
+// split calls. A translation unit built without exceptions (the no-exceptions checks) compiles
+// its own, as any user's does.
 #if defined(DREM_PREBUILT_INSTANCES) && defined(__cpp_exceptions)
-extern template class FrictionEstimator<double, 4, Friction::viscous, double>;
-extern template class FrictionEstimator<double, 4, Friction::coulomb, double>;
-extern template class FrictionEstimator<double, 4, Friction::asymmetric, double>;
-extern template class FrictionEstimator<float, 4, Friction::viscous, double>;
-extern template class FrictionEstimator<float, 4, Friction::coulomb, double>;
-extern template class FrictionEstimator<float, 4, Friction::asymmetric, double>;
+extern template auto FrictionEstimator<double, 4, Friction::viscous, double>::update(const Sample&,
+                                                                                     double)
+    -> const Estimate&;
+extern template auto FrictionEstimator<double, 4, Friction::coulomb, double>::update(const Sample&,
+                                                                                     double)
+    -> const Estimate&;
+extern template auto FrictionEstimator<double, 4, Friction::asymmetric, double>::update(
+    const Sample&, double) -> const Estimate&;
+extern template auto FrictionEstimator<float, 4, Friction::viscous, double>::update(const Sample&,
+                                                                                    float)
+    -> const Estimate&;
+extern template auto FrictionEstimator<float, 4, Friction::coulomb, double>::update(const Sample&,
+                                                                                    float)
+    -> const Estimate&;
+extern template auto FrictionEstimator<float, 4, Friction::asymmetric, double>::update(
+    const Sample&, float) -> const Estimate&;
 #endif
 
 }  // namespace dremlib::mechanical

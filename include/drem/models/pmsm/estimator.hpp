@@ -525,14 +525,24 @@ bool Estimator<S, MaxAlphas, MaxBetas, Time>::update_estimate() {
 }
 
 // The project's own build compiles the common instances once (src/instances/pmsm.cpp), as it does
-// the friction models' (drem/models/mechanical/estimator.hpp).
+// the friction models' (drem/models/mechanical/estimator.hpp): what update() runs, stage 1's
+// first() and step() and the estimator's update(). The interrupt split's halves (update_filters,
+// update_estimate, stage 1's filter_first, filter and advance) compile where they are called,
+// which few units do, rather than in every build.
 #if defined(DREM_PREBUILT_INSTANCES) && defined(__cpp_exceptions)
-extern template class Stage1<double, 4, false>;
-extern template class Stage1<double, 4, true>;
-extern template class Stage1<float, 4, false>;
-extern template class Stage1<float, 4, true>;
-extern template class Estimator<double, 4, 4, double>;
-extern template class Estimator<float, 4, 4, double>;
+extern template void Stage1<double, 4, false>::first(const Two&, const Two&, const Two&, double);
+extern template bool Stage1<double, 4, false>::step(const Two&, const Two&, const Two&, double,
+                                                    double);
+extern template void Stage1<double, 4, true>::first(const Two&, const Two&, const Two&, double);
+extern template bool Stage1<double, 4, true>::step(const Two&, const Two&, const Two&, double,
+                                                   double);
+extern template void Stage1<float, 4, false>::first(const Two&, const Two&, const Two&, float);
+extern template bool Stage1<float, 4, false>::step(const Two&, const Two&, const Two&, float,
+                                                   float);
+extern template void Stage1<float, 4, true>::first(const Two&, const Two&, const Two&, float);
+extern template bool Stage1<float, 4, true>::step(const Two&, const Two&, const Two&, float, float);
+extern template auto Estimator<double, 4, 4, double>::update(const Sample&) -> const Estimate&;
+extern template auto Estimator<float, 4, 4, double>::update(const Sample&) -> const Estimate&;
 #endif
 
 }  // namespace dremlib::pmsm
