@@ -68,6 +68,8 @@ constexpr Entry kWorkloads[] = {
     {"chirp_update/float", run_model<ChirpUpdate<float>>},
     {"chirp_update_defaults/double", run_model<ChirpDefaultsUpdate<double>>},
     {"chirp_update_defaults/float", run_model<ChirpDefaultsUpdate<float>>},
+    {"chirp_update_state_defaults/double", run_model<ChirpDefaultsUpdate<double, true>>},
+    {"chirp_update_state_defaults/float", run_model<ChirpDefaultsUpdate<float, true>>},
     {"timevarying_update/double", run_model<TimevaryingUpdate<double>>},
     {"timevarying_update/float", run_model<TimevaryingUpdate<float>>},
     {"timevarying_update_defaults/double", run_model<TimevaryingUpdate<double, false>>},

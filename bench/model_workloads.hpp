@@ -242,8 +242,10 @@ class ChirpUpdate {
 /// A, at 10 kHz: warm-up to 4.5 s (the refinement running), then the samples of [4.5, 14.5) s as
 /// recorded. The refinement fits the signal itself, so a replay with time moved on would lose its
 /// lock; at the end of the record the estimator restarts and runs the warm-up again inside the
-/// measured loop, once per 100000 updates (under 5 % of the figure).
-template <typename S>
+/// measured loop, once per 100000 updates (under 5 % of the figure). OnDemand: update_state() at
+/// every sample and recovered() at every 1000th (chirp_update_state_defaults), for a caller that
+/// reads the estimate at 10 Hz.
+template <typename S, bool OnDemand = false>
 class ChirpDefaultsUpdate {
  public:
   using Estimator = chirp::Estimator<S, double>;
@@ -258,7 +260,12 @@ class ChirpDefaultsUpdate {
   }
   void step() {
     if (k_ == samples_.size()) warm_up();
-    est_.update(samples_[k_++]);
+    if constexpr (OnDemand) {
+      est_.update_state(samples_[k_++]);
+      if (k_ % 1000 == 0) est_.recovered();
+    } else {
+      est_.update(samples_[k_++]);
+    }
   }
   S value() const { return est_.estimate().A; }
 

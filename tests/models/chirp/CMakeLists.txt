@@ -1,8 +1,9 @@
 # y = A sin(w0 t^n + phi) (Korotina, Aranovskiy, Bobtsov 2020): regressor, estimator, fast
-# paths, no allocation, the Cramér-Rao bound, and end to end through the drem command when it
-# is built.
+# paths, recovery on demand, no allocation, the Cramér-Rao bound, and end to end through the drem
+# command when it is built.
 set(drem_chirp_sources test_regressor.cpp test_estimator.cpp test_fast_paths.cpp
-  test_no_allocation.cpp test_cramer_rao.cpp test_refinement.cpp test_defaults.cpp)
+  test_no_allocation.cpp test_cramer_rao.cpp test_refinement.cpp test_defaults.cpp
+  test_on_demand.cpp)
 if(TARGET drem)
   drem_add_test(drem_chirp_tests ${drem_chirp_sources} test_cli.cpp UNITY RUNS_DREM)
 else()

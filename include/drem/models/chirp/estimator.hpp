@@ -169,48 +169,47 @@ class Estimator {
     anchor_scale_ = S(1);
     refinement_.reset();
     recover();
+    pending_ = false;
   }
 
   /// Takes one sample; no allocation, no throw. A rejected sample leaves the state unchanged and
   /// says why in status.
   const Estimate& update(const Sample& s) {
-    if (!problems_.ok()) return reject(SampleStatus::invalid_config);
-    if (!std::isfinite(s.t) || !std::isfinite(s.y))
-      return reject(SampleStatus::rejected_non_finite);
-    if (s.t < Time(cfg_.t0)) return reject(SampleStatus::rejected_before_t0);
-    if (started_ && !(s.t > reg_.t())) return reject(SampleStatus::rejected_time);
-
-    // The step in t with the stamps' rounding taken out (signal/step_clock.hpp); in tau the steps
-    // differ anyway.
-    const S h_t = started_ && cfg_.clock == Clock::t ? clock_.step(reg_.t(), s.t) : S(0);
-    reg_.push(s.t, s.y);
-    m_ = coordinates_times(reg_.mu());
-    est_.t = s.t;
-    ++est_.samples;
-    est_.status = SampleStatus::accepted;
-    if (!started_) {
-      started_ = true;
-      est_.status = SampleStatus::first;
-      ext_.reset(m_, s.y);
-      set_anchor();
-      recover();
-      return est_;
-    }
-    const S h = cfg_.clock == Clock::t ? h_t : S(reg_.last_gap());
-    const Packed& e = ext_.step(m_, s.y, h);
-    Vec3 z;
-    const S delta = mix_symmetric(e, z);
-    if (!grad_.update(delta, z, h)) est_.status = SampleStatus::out_of_range;
-    est_.delta = delta;
-    if (cfg_.decorrelate && correlated(e)) decorrelate(Ext::psi(e), s.y);
-    if (cfg_.reanchor > S(0) && settled() && s.t - reg_.anchor() >= Time(cfg_.reanchor)) {
-      t_ = t_ * reg_.transition().transpose();  // mu_old = Phi'^T mu_new: m is unchanged
-      reg_.reanchor();
-      set_anchor();
-      ++est_.reanchors;
-    }
+    const Taken k = take(s);
+    if (k == Taken::none) return est_;
     recover();
-    if (cfg_.refine == Refine::rls) refine(s.y);
+    if (k == Taken::stepped && cfg_.refine == Refine::rls) refine(s.y);
+    return est_;
+  }
+
+  /// update() without the recovery of A, omega0, phi, theta, w and settled from the state, for a
+  /// caller that reads them rarely (opt-in; update() is unchanged). The state advances exactly as
+  /// update()'s, the refinement included (it recovers the finite-time estimate at the sample it
+  /// starts from, which it needs); estimate() then holds the sample's t, status, samples and
+  /// delta, and the recovered fields of the last recovery, until recovered(). Returns the
+  /// sample's status.
+  SampleStatus update_state(const Sample& s) {
+    const Taken k = take(s);
+    if (k != Taken::none) pending_ = true;
+    if (k == Taken::stepped && cfg_.refine == Refine::rls) {
+      est_.w = w_now();  // what the refinement's start looks at, as recover() sets it
+      if (refinement_.starts_at(est_.w)) {
+        recover();
+        pending_ = false;
+      }
+      refine(s.y);
+    }
+    return est_.status;
+  }
+
+  /// The estimate at the newest sample, recovered now where update_state() left it due: bit for
+  /// bit what update() returns at the same sample.
+  const Estimate& recovered() {
+    if (pending_) {
+      recover();
+      if (est_.refined) publish_refinement();
+      pending_ = false;
+    }
     return est_;
   }
 
@@ -235,9 +234,54 @@ class Estimator {
   using Ext = PackedKreisselmeier<S, 3>;
   static constexpr S max_correlation = S(0.5);
 
-  const Estimate& reject(SampleStatus why) {
-    est_.status = why;
-    return est_;
+  /// accepted, or why the sample is rejected (the state then stays as it is).
+  SampleStatus admit(const Sample& s) const {
+    if (!problems_.ok()) return SampleStatus::invalid_config;
+    if (!std::isfinite(s.t) || !std::isfinite(s.y)) return SampleStatus::rejected_non_finite;
+    if (s.t < Time(cfg_.t0)) return SampleStatus::rejected_before_t0;
+    if (started_ && !(s.t > reg_.t())) return SampleStatus::rejected_time;
+    return SampleStatus::accepted;
+  }
+
+  /// What became of a sample in take(): not taken, the first (the extension starts), or a step.
+  enum class Taken { none, first, stepped };
+
+  /// The sample's state update, all of update() but the recovery and the refinement.
+  Taken take(const Sample& s) {
+    if (const SampleStatus why = admit(s); why != SampleStatus::accepted) {
+      est_.status = why;
+      return Taken::none;
+    }
+
+    // The step in t with the stamps' rounding taken out (signal/step_clock.hpp); in tau the steps
+    // differ anyway.
+    const S h_t = started_ && cfg_.clock == Clock::t ? clock_.step(reg_.t(), s.t) : S(0);
+    reg_.push(s.t, s.y);
+    m_ = coordinates_times(reg_.mu());
+    est_.t = s.t;
+    ++est_.samples;
+    est_.status = SampleStatus::accepted;
+    if (!started_) {
+      started_ = true;
+      est_.status = SampleStatus::first;
+      ext_.reset(m_, s.y);
+      set_anchor();
+      return Taken::first;
+    }
+    const S h = cfg_.clock == Clock::t ? h_t : S(reg_.last_gap());
+    const Packed& e = ext_.step(m_, s.y, h);
+    Vec3 z;
+    const S delta = mix_symmetric(e, z);
+    if (!grad_.update(delta, z, h)) est_.status = SampleStatus::out_of_range;
+    est_.delta = delta;
+    if (cfg_.decorrelate && correlated(e)) decorrelate(Ext::psi(e), s.y);
+    if (cfg_.reanchor > S(0) && settled() && s.t - reg_.anchor() >= Time(cfg_.reanchor)) {
+      t_ = t_ * reg_.transition().transpose();  // mu_old = Phi'^T mu_new: m is unchanged
+      reg_.reanchor();
+      set_anchor();
+      ++est_.reanchors;
+    }
+    return Taken::stepped;
   }
 
   /// m = T mu for the unit lower triangular T (regressor.hpp: mu(0) = 1).
@@ -341,7 +385,7 @@ class Estimator {
   // running, then its estimate published when it has one.
   void refine(S y) {
     const Time tau = anchor_tau_ + reg_.tau_since_anchor();
-    if (!refinement_.running() && est_.w <= ChirpRefinement<S, Time>::start_w) {
+    if (refinement_.starts_at(est_.w)) {
       refinement_.start(est_.A, est_.omega0, Time(est_.omega0) * tau + Time(est_.phi), tau);
     }
     refinement_.update(tau, y);
@@ -353,6 +397,11 @@ class Estimator {
       est_.A_sd = est_.omega0_sd = est_.phi_sd = est_.noise_sd = nan;
       return;
     }
+    publish_refinement();
+  }
+
+  /// The refinement's estimate into est_ (while refined).
+  void publish_refinement() {
     est_.A = refinement_.A();
     est_.omega0 = refinement_.omega0();
     est_.phi = refinement_.phi();
@@ -378,6 +427,7 @@ class Estimator {
   bool started_ = false;
   ChirpRefinement<S, Time> refinement_;
   Estimate est_;
+  bool pending_ = false;  // update_state() took a sample that recovered() has not recovered
 };
 
 }  // namespace dremlib::chirp

@@ -111,6 +111,8 @@ class ChirpRefinement {
   bool running() const {
     return status_ == RefineStatus::warming_up || status_ == RefineStatus::refined;
   }
+  /// The estimator starts it at this sample (Estimate::w = w): not running and w <= start_w.
+  bool starts_at(S w) const { return !running() && w <= start_w; }
 
   /// Starts the warm-up from an estimate (A, w0 > 0, phase psi = w0 tau + phi at tau).
   void start(S A, S w0, Time psi, Time tau) {
