@@ -35,7 +35,7 @@ extern "C" int app_main() {
   namespace samples = dremlib::embedded::samples;
   static_assert(DREM_PROFILE_FROM < DREM_PROFILE_SAMPLES && DREM_PROFILE_SAMPLES <= samples::count);
   dremlib::pmsm::Config<S> cfg;
-  cfg.pole_pairs = 5;
+  cfg.pole_pairs = samples::pole_pairs;
   cfg.salient = DREM_PROFILE_PART == 1;
   using Time = std::conditional_t<DREM_PROFILE_PART == 4, float, double>;
   static dremlib::pmsm::Estimator<S, 4, 4, Time> est(cfg);

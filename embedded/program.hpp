@@ -2,7 +2,9 @@
 // that checks it. It runs the PMSM estimator (both stages, drem's defaults, float) over the
 // recorded drive samples of DREM_SAMPLES_INC, as the surface model and as the salient one
 // (motor.salient) side by side, and emits one line per reported sample,
-// "k R L lambda_m j f tau_L R' Ld Lq lambda_m' j' f' tau_L'" (the primed: the salient model's),
+// "k R L lambda_m j f tau_L R' Ld Lq lambda_m' j' f' tau_L' j'' f'' tau_L''" (the primed: the
+// salient model's; the doubly primed: the mechanical model's on its own, drem's defaults, from the
+// angle and the electromagnetic torque of the measured currents and the motor's flux linkage),
 // each value as its float bit pattern. Each update is timed by the sink's tick counter (the
 // target's SysTick, which under qemu's -icount advances with the instructions executed; the host
 // counts nothing), and the totals and largest counts per update of each estimator close the
@@ -19,13 +21,14 @@
 #include <cmath>
 #include <cstdint>
 
+#include "drem/models/mechanical/mechanical.hpp"
 #include "drem/models/pmsm/pmsm.hpp"
 #include "semihosting.hpp"
 
 namespace dremlib::embedded {
 
 namespace samples {
-#include DREM_SAMPLES_INC  // defines: constexpr int count; constexpr double rate; data[][5]
+#include DREM_SAMPLES_INC  // defines: count, rate, pole_pairs, lambda_m, data[][5]
 }
 
 /// Ticks per update of one estimator: their sum, the largest, and the largest after the first
@@ -93,7 +96,7 @@ template <typename Sink>
 int run_program(Sink& sink) {
   using S = float;
   pmsm::Config<S> cfg;
-  cfg.pole_pairs = 5;
+  cfg.pole_pairs = samples::pole_pairs;
   // Static, as a drive would keep them: the stack is the calls' own (.bss holds the estimators).
   static pmsm::Estimator<S> est(cfg);
   // The same surface model run by the halves, both every sample: update_filters (the interrupt's
@@ -102,11 +105,16 @@ int run_program(Sink& sink) {
   static pmsm::Estimator<S> split(cfg);
   cfg.salient = true;
   static pmsm::Estimator<S> salient(cfg);
+  // The mechanical model on its own ("cost mechanical"): the same class as the PMSM's stage 2.
+  static mechanical::Estimator<S> mech{mechanical::Config<S>{}};
+  // Its torque from the currents: p lambda_m i_q times the Clarke convention's factor.
+  const float k_t =
+      float(samples::pole_pairs * samples::lambda_m) * pmsm::torque_factor<S>(cfg.clarke);
   // What the cosine and sine of the electrical angle cost on this core (newlib's), which a
   // drive's FOC has computed already.
-  Cost trig_cost;
+  Cost trig_cost, mech_cost;
   float trig_sum = 0.0f;  // used below, so that the calls are kept
-  char buf[160];
+  char buf[192];
   bool finite = true;
   Cost surface_cost, salient_cost, filters_cost, estimate_cost;
   std::uint32_t mismatches = 0, filters_stack = 0;
@@ -146,9 +154,16 @@ int run_program(Sink& sink) {
     const std::uint32_t t8 = sink.ticks();
     trig_sum += trig_out;
     trig_cost.add(k, (t8 - t7) & mask);
+    // The torque (the caller's computation, not timed), i_q = -sin(e) i_alpha + cos(e) i_beta.
+    const float i_q = -std::sin(electrical) * d[1] + std::cos(electrical) * d[2];
+    const mechanical::Sample<S> m{s.t, d[0], k_t * i_q};
+    const std::uint32_t t9 = sink.ticks();
+    const auto& me = mech.update(m);
+    const std::uint32_t t10 = sink.ticks();
+    mech_cost.add(k, (t10 - t9) & mask);
     if (k % 1000 == 999 || k == samples::count - 1) {
-      const S v[13] = {e.R,   e.L,   e.lambda_m, e.j, e.f, e.tau_L, q.R,
-                       q.L_d, q.L_q, q.lambda_m, q.j, q.f, q.tau_L};
+      const S v[16] = {e.R,   e.L,        e.lambda_m, e.j, e.f,     e.tau_L, q.R,  q.L_d,
+                       q.L_q, q.lambda_m, q.j,        q.f, q.tau_L, me.j,    me.f, me.tau_L};
       char* p = put_uint(buf, static_cast<std::uint32_t>(k));
       for (S x : v) {
         *p++ = ' ';
@@ -166,6 +181,7 @@ int run_program(Sink& sink) {
   put_cost(sink, "surface_estimate", samples::count, estimate_cost);
   finite = finite && std::isfinite(trig_sum);
   put_cost(sink, "cosf_sinf", samples::count, trig_cost);
+  put_cost(sink, "mechanical", samples::count, mech_cost);
   put_count(sink, "split_mismatches", mismatches);
   put_count(sink, "filters_stack_bytes", filters_stack);
   return finite && mismatches == 0 ? 0 : 1;

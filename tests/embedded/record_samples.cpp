@@ -1,7 +1,7 @@
 // Writes the recorded samples the embedded program runs on, as a C++ include (float literals in
 // exponent form, so that host and target read the very same floats): the paper's PMSM drive
 // ([Pyrkin2023]) at 20 kHz, as a drive's firmware would sample it, with the paper's measurement
-// noise, for 0.7 s.
+// noise, for 0.7 s, with the motor's pole pairs and flux linkage.
 #include <cstdio>
 
 #include "drem/sim/pmsm_drive.hpp"
@@ -22,6 +22,10 @@ int main(int argc, char** argv) {
   const int n = 14000;
   std::fprintf(f, "constexpr int count = %d;\nconstexpr double rate = %.17g;\n", n,
                cfg.control_rate);
+  // The motor's pole pairs and flux linkage, from which the program forms the electromagnetic
+  // torque for the mechanical model.
+  std::fprintf(f, "constexpr int pole_pairs = %d;\nconstexpr double lambda_m = %.17g;\n",
+               cfg.motor.pole_pairs, cfg.motor.lambda_m);
   std::fprintf(f, "// theta, i_alpha, i_beta, u_alpha, u_beta at t = k / rate\n");
   std::fprintf(f, "const float data[][5] = {\n");
   for (int k = 0; k < n; ++k) {

@@ -18,8 +18,10 @@ timeout 300 qemu-system-arm -M mps2-an386 -icount shift=0 -nographic -monitor no
   -semihosting-config enable=on,target=native -kernel "$work/build/drem_m4" > "$work/target.txt" 2>&1
 "$host" > "$work/host.txt"
 # Budgets: the measured means (5215 and 6359 instructions per update, 4324 for the interrupt half
-# update_filters and 4280 at most in one of its calls after the first 1000; docs/performance.md)
-# and about 10 % for the compiler's and the code's drift; a regression beyond fails the test.
+# update_filters and 4280 at most in one of its calls after the first 1000, 3173 for the
+# mechanical model alone; docs/performance.md) and about 10 % for the compiler's and the code's
+# drift; a regression beyond fails the test.
 /usr/bin/python3 "$src/tests/embedded/compare.py" "$work/target.txt" "$work/host.txt" \
   --budget surface=5700 --budget salient=7000 --budget surface_filters=4750 \
+  --budget mechanical=3500 \
   --worst-budget surface_filters=4750
