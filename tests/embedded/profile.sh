@@ -5,8 +5,8 @@
 # stamps), runs each under qemu with its execution trace (-d in_asm,exec,nochain), counts the
 # instructions of the updates of samples 8000 to 8200 (0.4 s of the drive: both stages running)
 # by class and by drem source (tests/embedded/profile.py, which checks its count against
-# SysTick's), and prints the tables. Not part of scripts/test (about
-# four and a half minutes; the trace of one part is about 1 GB, deleted once read).
+# SysTick's), and prints the tables. Not part of scripts/test (six and a half minutes on the
+# shared 2-core machine; the trace of one part is about 1 GB, deleted once read).
 # usage: tests/embedded/profile.sh [BUILD_DIR]   (BUILD_DIR: a host build with the embedded test's
 #        recorded samples, default build/release; run `ctest --preset release -R embedded` first)
 set -euo pipefail
