@@ -33,12 +33,16 @@ function(drem_add_test name)
 endfunction()
 
 # drem_add_program_test(TEST_NAME TARGET ARGS... [COST seconds] [TIMEOUT seconds]
-#                       [LABELS labels...]): a ctest test that runs a program of the tree (or
-# any command), labelled with its area and LABELS.
+#                       [AREA area] [LABELS labels...]): a ctest test that runs a program of the
+# tree (or any command), labelled with its area (the folder's, unless AREA names another) and
+# LABELS.
 function(drem_add_program_test test target)
-  cmake_parse_arguments(arg "" "COST;TIMEOUT" "LABELS" ${ARGN})
+  cmake_parse_arguments(arg "" "COST;TIMEOUT;AREA" "LABELS" ${ARGN})
   add_test(NAME ${test} COMMAND ${target} ${arg_UNPARSED_ARGUMENTS})
-  set(labels ${drem_test_area} ${arg_LABELS})
+  if(NOT arg_AREA)
+    set(arg_AREA ${drem_test_area})
+  endif()
+  set(labels ${arg_AREA} ${arg_LABELS})
   set_tests_properties(${test} PROPERTIES LABELS "${labels}")
   if(arg_COST)
     set_tests_properties(${test} PROPERTIES COST ${arg_COST})

@@ -16,9 +16,9 @@ target_link_libraries(drem_embedded_host PRIVATE drem::drem drem_warnings)
 target_include_directories(drem_embedded_host PRIVATE ${PROJECT_SOURCE_DIR}/embedded)
 target_compile_definitions(drem_embedded_host PRIVATE DREM_SAMPLES_INC="${samples_inc}")
 target_compile_options(drem_embedded_host PRIVATE -fno-exceptions -fno-rtti -ffp-contract=off)
-set(drem_test_area pmsm)  # the pmsm area's check, registered beside the program it runs
-drem_add_program_test(pmsm.compiles_and_runs_without_exceptions_or_rtti drem_embedded_host)
-set(drem_test_area embedded)
+# The pmsm area's check, registered beside the program it runs.
+drem_add_program_test(pmsm.compiles_and_runs_without_exceptions_or_rtti drem_embedded_host
+  AREA pmsm)
 
 # The target's run, registered only when both tools are installed (scripts/install-deps installs
 # them).
