@@ -1,10 +1,12 @@
 # Reliability (docs/reliability.md): the models at the edges of floating point, with lost
-# excitation, bad samples and repeated or missing time stamps; drem estimate on broken files (when
-# the command is built); the soak program. The core's estimators at the edges of floating point
+# excitation, bad samples and repeated or missing time stamps; drem estimate on broken files and
+# every model through drem estimate in each choice of its keys (when the command is built); the
+# soak program. The core's estimators at the edges of floating point
 # are core tests (tests/core/test_floating_point_edges.cpp).
 set(drem_reliability_sources test_model_edges.cpp)
 if(TARGET drem)
-  drem_add_test(reliability_tests ${drem_reliability_sources} test_broken_files.cpp UNITY RUNS_DREM)
+  drem_add_test(reliability_tests ${drem_reliability_sources} test_broken_files.cpp
+    test_command_variants.cpp UNITY RUNS_DREM)
 else()
   drem_add_test(reliability_tests ${drem_reliability_sources} UNITY)
 endif()
