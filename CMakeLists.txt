@@ -12,6 +12,13 @@ option(DREM_BUILD_CLI "Build the drem command" ${PROJECT_IS_TOP_LEVEL})
 option(DREM_BUILD_PYTHON "Build the Python module (when pybind11 and numpy are found)" ${PROJECT_IS_TOP_LEVEL})
 option(DREM_UNITY_TESTS
   "Compile the sources of each test binary marked UNITY as one translation unit" ON)
+# libFuzzer's coverage instrumentation (clang's -fsanitize=fuzzer-no-link) in the code the fuzz
+# targets run: the command's library drem_cli and the targets themselves (tests/fuzz). The rest
+# of the build (the tests, the prebuilt instances, main.cpp) is not fuzzed, and the
+# instrumentation's callback on every comparison made the mechanical tests run 1.7 times as long
+# under the sanitizers (docs/testing.md).
+option(DREM_FUZZ_COVERAGE
+  "Compile drem_cli and the fuzz targets with -fsanitize=fuzzer-no-link (clang)" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 include(GNUInstallDirs)

@@ -34,6 +34,9 @@ add_library(drem_cli STATIC
   ${drem_cli_adapters})
 set_target_properties(drem_cli PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_options(drem_cli PRIVATE -fno-semantic-interposition)
+if(DREM_FUZZ_COVERAGE)  # the fuzz targets run this library (tests/fuzz)
+  target_compile_options(drem_cli PRIVATE -fsanitize=fuzzer-no-link)
+endif()
 target_include_directories(drem_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(drem_cli
   PUBLIC drem::drem tomlplusplus::tomlplusplus muparser::muparser Threads::Threads

@@ -3,7 +3,8 @@
 #   fuzz_config  the config reader (TOML file + --set) through every model adapter's factory
 # Both link the command's library drem_cli (src/cli/CMakeLists.txt), compiled once per build.
 # With clang and libFuzzer (the `sanitize` preset: clang++, everything built with
-# -fsanitize=address,undefined,fuzzer-no-link) each is a libFuzzer program, and ctest runs it for
+# -fsanitize=address,undefined, drem_cli and the targets also with libFuzzer's coverage
+# instrumentation, DREM_FUZZ_COVERAGE) each is a libFuzzer program, and ctest runs it for
 # DREM_FUZZ_SECONDS (30) from the committed seeds in corpus/ (label "fuzz"). With any other
 # compiler (the release build) each is a replay program that runs the seeds once.
 if(NOT TARGET drem_cli)
@@ -26,6 +27,9 @@ function(drem_add_fuzz name)
   if(DREM_HAVE_LIBFUZZER)
     add_executable(fuzz_${name} fuzz_${name}.cpp)
     target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+    if(DREM_FUZZ_COVERAGE)
+      target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer-no-link)
+    endif()
   else()
     add_executable(fuzz_${name} fuzz_${name}.cpp replay_main.cpp)
   endif()
