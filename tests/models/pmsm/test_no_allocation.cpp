@@ -1,7 +1,8 @@
 // The PMSM model allocates nothing after construction: operator new is counted over updates that
 // include a varying step length, rejected samples, the start of both stages and reset(), for
-// the defaults (surface and salient) and the paper's settings, float and double, by update() and
-// by its halves (update_filters, update_estimate; the mechanical model on its own:
+// the defaults (surface and salient) and the paper's settings, float and double, by update(), and
+// in double by its halves (update_filters, update_estimate; in float the embedded program's link,
+// which fails on any reference to the heap, tests/embedded; the mechanical model on its own:
 // tests/models/mechanical/test_no_allocation.cpp).
 #include <gtest/gtest.h>
 
@@ -70,11 +71,11 @@ TEST(PmsmNoAllocation, updates_allocate_nothing) {
 }
 
 TEST(PmsmNoAllocation, the_halves_allocate_nothing) {
-  dremlib::pmsm::Config<float> f;
-  f.pole_pairs = 5;
-  pmsm_updates_do_not_allocate(f, true);
-  f.salient = true;
-  pmsm_updates_do_not_allocate(f, true);
+  dremlib::pmsm::Config<double> d;
+  d.pole_pairs = 5;
+  pmsm_updates_do_not_allocate(d, true);
+  d.salient = true;
+  pmsm_updates_do_not_allocate(d, true);
   pmsm_updates_do_not_allocate(dremlib::pmsm::Config<double>::paper(), true);
 }
 

@@ -4,7 +4,9 @@
 // where stage 2's torque does not carry stage 1's estimates; where it does, the torque lags one
 // estimate and the results stay within the figures the tests below state; the background half
 // run every N-th sample keeps the estimates' accuracy; and the halves run in two threads at once
-// hand over whole samples.
+// hand over whole samples. In double: the halves in float, bit for bit update() on the recorded
+// drive, are the embedded program's (tests/embedded, on the host and on the Cortex-M4F), and
+// each scalar's halves take about 45 s of this unit's compile time (docs/testing.md).
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -87,7 +89,6 @@ void halves_give_update_exactly(const dremlib::pmsm::Config<S>& cfg, const pmsm_
 TEST(PmsmSplit, halves_every_sample_give_update_bit_for_bit_with_the_defaults) {
   const pmsm_test::Run& run = pmsm_test::motor_run(0);  // 1.2 Ohm, 20 kHz, 1 s
   const int pp = run.motor.pole_pairs;
-  halves_give_update_exactly(pmsm_test::defaults<float>(pp), run);
   halves_give_update_exactly(pmsm_test::defaults<double>(pp), run);
   // The asymmetric friction model in stage 2 (its own direction and ridge rows in the halves).
   auto c = pmsm_test::defaults<double>(pp);
@@ -166,7 +167,7 @@ TEST(PmsmSplit, a_torque_that_carries_stage_1_lags_one_estimate_and_keeps_the_ac
 TEST(PmsmSplit, the_background_half_every_nth_sample_keeps_the_accuracy) {
   for (int index : {0, 2}) {
     const pmsm_test::Run& run = pmsm_test::motor_run(index);
-    const auto cfg = pmsm_test::defaults<float>(run.motor.pole_pairs);
+    const auto cfg = pmsm_test::defaults<double>(run.motor.pole_pairs);
     const Result a = run_whole(cfg, run);
     print("update()", a);
     for (int every : {4, 20}) {
