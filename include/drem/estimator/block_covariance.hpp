@@ -78,12 +78,14 @@ class ScoreVariance {
 
   /// The sums so far carried to the newest block's end along the generator: A <- F^T A F,
   /// g <- F^T g, F = exp(-G T) (before add(); not needed for a constant generator).
+  /// (Products of runtime sizes here are coefficient-based, lazyProduct: Eigen's general kernels
+  /// reference the heap for a workspace, which the embedded link refuses.)
   void carry(const Square& f) {
     carry(b_, f);
     carry(k_post_, f);
     carry(k_rest_, f);
     for (int j = 0; j < valid_past_; ++j) {
-      g_.noalias() = f.transpose() * past_[j];
+      g_.noalias() = f.transpose().lazyProduct(past_[j]);
       past_[j] = g_;
     }
   }
@@ -148,8 +150,8 @@ class ScoreVariance {
 
  private:
   void carry(Square& a, const Square& f) {
-    tmp_.noalias() = a * f;
-    a.noalias() = f.transpose() * tmp_;
+    tmp_.noalias() = a.lazyProduct(f);
+    a.noalias() = f.transpose().lazyProduct(tmp_);
   }
 
   int u_ = 0, lags_ = 0;
@@ -210,8 +212,8 @@ class BlockCovariance {
     const auto& r = block_.r();
     g_ = block_.zeta();
     g_.noalias() -= r * theta;
-    const Vec score = r.transpose() * g_;  // dN - dM theta, without forming dM
-    dm_.noalias() = r.transpose() * r;     // dM
+    const Vec score = r.transpose().lazyProduct(g_);  // dN - dM theta, without forming dM
+    dm_.noalias() = r.transpose().lazyProduct(r);     // dM
     scores_.add(score, dm_, d, certified);
     block_.reset();
     elapsed_ = S(0);
@@ -226,7 +228,7 @@ class BlockCovariance {
   /// weights); false (and `out` untouched) before `min_blocks` certified blocks.
   template <typename DO>
   bool score_variance(Eigen::MatrixBase<DO>& out, int min_blocks = 2) const {
-    return scores_.score_variance(out, block_.r().transpose() * block_.r(), min_blocks);
+    return scores_.score_variance(out, block_.r().transpose().lazyProduct(block_.r()), min_blocks);
   }
   S block_time() const { return block_time_; }
 

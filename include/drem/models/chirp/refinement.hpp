@@ -240,7 +240,12 @@ class ChirpRefinement {
     // warm-up's residual, sigma^2 = residual / (count - 3), and F^-1.
     // The phase moved most at one end of the warm-up: by d_phi at its start, d_phi + span d_w0 at
     // its end; each against its standard deviation from the residual and F^-1.
-    const Mat3 f_inv = d.asDiagonal() * ldlt.solve(Mat3(d.asDiagonal()));
+    // F^-1 = D C^-1 D, column by column: a solve for a matrix of right-hand sides goes through
+    // Eigen's blocked triangular solver, which references the heap (the embedded link refuses it).
+    Mat3 f_inv;
+    for (int i = 0; i < 3; ++i) {
+      f_inv.col(i) = d.asDiagonal() * ldlt.solve(Vec3(d(i) * Vec3::Unit(i)));
+    }
     const S noise_var = std::max(residual, S(0)) / S(count_ - 3);
     const S var_end = f_inv(2, 2) + S(2) * span * f_inv(1, 2) + span * span * f_inv(1, 1);
     const S significant =
