@@ -125,29 +125,27 @@ class Estimator {
                     std::is_same_v<typename Accumulation::Vec, Vec>,
                 "m() and n() return the bank's stack or the extension's R, zeta themselves");
 
-  explicit Estimator(const Config<S>& cfg) : cfg_(cfg), problems_(cfg.validate()) {
+  // The members are built in place (a prvalue of the member's type initialises it directly),
+  // not as temporaries assigned in the body: their storage is sized for the largest models, and
+  // the temporaries took a 30 kB frame on a Cortex-M4F, as much as its program's whole stack.
+  explicit Estimator(const Config<S>& cfg)
+      : cfg_(cfg),
+        problems_(cfg.validate()),
+        q_(problems_.ok() ? cfg_.states() : 0),
+        u_(problems_.ok() ? cfg_.unknowns() : 0),
+        bank_(problems_.ok() ? Bank(cfg_) : Bank()),
+        gen_(problems_.ok() ? cfg_.template generator<Dyn, max_unknowns>()
+                            : Generator<S, Dyn, max_unknowns>()),
+        core_(problems_.ok() ? Core(core_config()) : Core()),
+        extend_(problems_.ok() && cfg_.estimator.extension == Extension::kreisselmeier),
+        accumulation_(extend_ ? Accumulation(u_, cfg_.estimator.forgetting) : Accumulation()),
+        covariance_(extend_ ? Covariance(u_, block_time(), cfg_.estimator.forgetting,
+                                         cfg_.estimator.sd_lags)
+                            : Covariance()) {
     if (!problems_.ok()) return;
-    q_ = cfg_.states();
-    u_ = cfg_.unknowns();
-    bank_ = Bank(cfg_);
-    gen_ = cfg_.template generator<Dyn, max_unknowns>();
     const Settings<S>& e = cfg_.estimator;
-    typename Core::Config fc(gen_, e.gamma);
-    fc.rho = e.rho;
-    fc.scaling.normalized = e.normalized && e.normalization == Normalization::peak;
-    fc.scaling.peak_decay = e.peak_decay;
-    for (int i = 0; i < e.prior_count; ++i) fc.theta0(i) = e.prior[static_cast<std::size_t>(i)];
-    core_ = Core(fc);
     energy_ = e.normalized && e.normalization == Normalization::energy;
-    extend_ = e.extension == Extension::kreisselmeier;
     square_ = e.extension == Extension::none && bank_.rows() == u_;
-    if (extend_) {
-      accumulation_ = Accumulation(u_, e.forgetting);
-      S smallest = cfg_.lambda(0);
-      for (int i = 1; i < cfg_.banks(); ++i) smallest = std::min(smallest, cfg_.lambda(i));
-      const S block = e.sd_block > S(0) ? e.sd_block : e.sd_block_time_constants / smallest;
-      covariance_ = Covariance(u_, block, e.forgetting, e.sd_lags);
-    }
     refine_ = extend_ && e.refine == Refine::rls;
     ls_.setZero(u_);
     r_inv_.setZero(u_, u_);
@@ -381,6 +379,24 @@ class Estimator {
     const S inv = S(1) / (energy_scale_ * std::sqrt(energy_sum_));
     delta *= inv;
     z_ *= inv;
+  }
+
+  // The finite-time estimator's configuration (the constructor's, once gen_ is built).
+  typename Core::Config core_config() const {
+    const Settings<S>& e = cfg_.estimator;
+    typename Core::Config fc(gen_, e.gamma);
+    fc.rho = e.rho;
+    fc.scaling.normalized = e.normalized && e.normalization == Normalization::peak;
+    fc.scaling.peak_decay = e.peak_decay;
+    for (int i = 0; i < e.prior_count; ++i) fc.theta0(i) = e.prior[static_cast<std::size_t>(i)];
+    return fc;
+  }
+  // The error bars' block length: sd_block, or sd_block_time_constants of the slowest filter.
+  S block_time() const {
+    const Settings<S>& e = cfg_.estimator;
+    S smallest = cfg_.lambda(0);
+    for (int i = 1; i < cfg_.banks(); ++i) smallest = std::min(smallest, cfg_.lambda(i));
+    return e.sd_block > S(0) ? e.sd_block : e.sd_block_time_constants / smallest;
   }
 
   Config<S> cfg_;
