@@ -15,21 +15,29 @@
 // bit ("split_mismatches N", which must be 0) and the interrupt half's stack measured
 // ("filters_stack_bytes N"); and the cosine and sine of the electrical angle are timed alone
 // ("cost cosf_sinf"). (What the interrupt half costs with float time stamps, without the
-// software double, is the profile's: embedded/profile.cpp.)
+// software double, is the profile's: embedded/profile.cpp.) Then the chirp estimator and the
+// timevarying one, each with drem's defaults in float, over their recorded samples (the chirp of
+// [Korotina2020]'s example with noise; the Nomoto example of [Dang2021]), each timed ("cost
+// chirp", "cost timevarying") and reported every 1000th sample as "chirp k A omega0 phi w" and
+// "timevarying k a a' b b' e0 w".
 #pragma once
 
 #include <cmath>
 #include <cstdint>
 
+#include "drem/models/chirp/estimator.hpp"
 #include "drem/models/mechanical/mechanical.hpp"
 #include "drem/models/pmsm/pmsm.hpp"
+#include "drem/models/timevarying/estimator.hpp"
 #include "semihosting.hpp"
 
 namespace dremlib::embedded {
 
 namespace samples {
-#include DREM_SAMPLES_INC  // defines: count, rate, pole_pairs, lambda_m, data[][5]
-}
+// defines: count, rate, pole_pairs, lambda_m, data[][5]; chirp_count, chirp_rate, chirp_t0,
+// chirp_y[]; nomoto_count, nomoto_rate, nomoto_data[][2]
+#include DREM_SAMPLES_INC
+}  // namespace samples
 
 /// Ticks per update of one estimator: their sum, the largest, and the largest after the first
 /// `warm` updates (the start-up: the filters' coefficients for the first steps, the first
@@ -87,6 +95,81 @@ bool same_bits(const E& a, const E& b) {
     if (float_bits(x[i]) != float_bits(y[i])) return false;
   }
   return a.stage1.converged == b.stage1.converged && a.stage2.converged == b.stage2.converged;
+}
+
+/// Prints "NAME k v..." (each value as its bit pattern); false if a value is not finite.
+template <typename Sink, int N>
+bool put_row(Sink& sink, const char* name, int k, const float (&v)[N]) {
+  char buf[160];
+  char* p = buf;
+  while (*name) *p++ = *name++;
+  *p++ = ' ';
+  p = put_uint(p, static_cast<std::uint32_t>(k));
+  bool finite = true;
+  for (float x : v) {
+    *p++ = ' ';
+    p = put_hex(p, x);
+    finite = finite && std::isfinite(x);
+  }
+  *p++ = '\n';
+  *p = '\0';
+  sink.line(buf);
+  return finite;
+}
+
+/// The chirp (defaults, float values, double time stamps) over the recorded chirp; its cost.
+template <typename Sink>
+bool run_chirp(Sink& sink) {
+  static chirp::Estimator<float> est{chirp::Config<float>{}};  // n = 3, t0 = 1: the example's
+  Cost cost;
+  bool finite = true;
+  constexpr std::uint32_t mask = 0xFFFFFFu;
+  for (int k = 0; k < samples::chirp_count; ++k) {
+    const chirp::Sample<float> s{samples::chirp_t0 + k / samples::chirp_rate, samples::chirp_y[k]};
+    const std::uint32_t t0 = sink.ticks();
+    const auto& e = est.update(s);
+    const std::uint32_t t1 = sink.ticks();
+    cost.add(k, (t1 - t0) & mask);
+    if (k % 1000 == 999 || k == samples::chirp_count - 1) {
+      const float v[] = {e.A, e.omega0, e.phi, e.w};
+      finite = put_row(sink, "chirp", k, v) && finite;
+    }
+  }
+  put_cost(sink, "chirp", samples::chirp_count, cost);
+  return finite;
+}
+
+/// The timevarying model (the example's a, b linear in t, f = (y|y|, u), drem's default
+/// settings, float values, double time stamps) over the recorded Nomoto run; its cost.
+template <typename Sink>
+bool run_timevarying(Sink& sink) {
+  static timevarying::Estimator<float> est{[] {
+    auto c = timevarying::Config<float>::paper();
+    c.estimator = timevarying::Settings<float>{};
+    return c;
+  }()};
+  Cost cost;
+  bool finite = true;
+  constexpr std::uint32_t mask = 0xFFFFFFu;
+  for (int k = 0; k < samples::nomoto_count; ++k) {
+    const float y = samples::nomoto_data[k][0];
+    timevarying::Sample<float> s;
+    s.t = k / samples::nomoto_rate;
+    s.y = y;
+    s.f[0] = y * std::abs(y);
+    s.f[1] = samples::nomoto_data[k][1];
+    const std::uint32_t t0 = sink.ticks();
+    const auto& e = est.update(s);
+    const std::uint32_t t1 = sink.ticks();
+    cost.add(k, (t1 - t0) & mask);
+    if (k % 1000 == 999 || k == samples::nomoto_count - 1) {
+      const float v[] = {e.value(0),    e.value(0, 1),   e.value(1),
+                         e.value(1, 1), e.initial_error, e.w};
+      finite = put_row(sink, "timevarying", k, v) && finite;
+    }
+  }
+  put_cost(sink, "timevarying", samples::nomoto_count, cost);
+  return finite;
 }
 
 /// Sink: line(const char*) prints a line; ticks() reads a free-running counter of 24 bits
@@ -184,6 +267,8 @@ int run_program(Sink& sink) {
   put_cost(sink, "mechanical", samples::count, mech_cost);
   put_count(sink, "split_mismatches", mismatches);
   put_count(sink, "filters_stack_bytes", filters_stack);
+  finite = run_chirp(sink) && finite;
+  finite = run_timevarying(sink) && finite;
   return finite && mismatches == 0 ? 0 : 1;
 }
 

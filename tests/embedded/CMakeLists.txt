@@ -1,10 +1,11 @@
 # The core on a Cortex-M4F: cross build with gcc-arm-none-eabi, run under qemu-system-arm, and
 # compare with the host float build.
 #
-# The host build of the program (the surface and salient PMSM models and the interrupt split, in
-# float, built with -fno-exceptions -fno-rtti as the target is) is built in any case: it is also
-# the PMSM model's check without exceptions or RTTI, whose exit code is 0 when its estimates are
-# finite and the split agrees with update() bit for bit.
+# The host build of the program (the surface and salient PMSM models, the interrupt split, the
+# mechanical, chirp and timevarying models, in float, built with -fno-exceptions -fno-rtti as the
+# target is) is built in any case: it is also the PMSM model's check without exceptions or RTTI,
+# whose exit code is 0 when its estimates are finite and the split agrees with update() bit for
+# bit.
 add_executable(drem_embedded_record record_samples.cpp)
 target_link_libraries(drem_embedded_record PRIVATE drem::sim drem_warnings)
 

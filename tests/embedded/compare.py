@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
 """Compares the Cortex-M4F program's output with the host float build's, value by value.
 
-Each line is "k v1 v2 ..." with every value a float's bit pattern in hex. Both runs must report
-the same samples; values must agree within --rtol (relative to max(1, |host value|)). Prints the
-largest difference found, in ulps and relative.
+Each line of estimates is "k v1 v2 ..." (the PMSM models) or "MODEL k v1 v2 ..." (chirp,
+timevarying), every value a float's bit pattern in hex. Both runs must report the same samples of
+each model; values must agree within --rtol (relative to max(1, |host value|)). Prints the
+largest relative difference of each model.
 
 The target also reports whether the surface model's two halves (update_filters, update_estimate)
 gave update()'s estimate at every sample ("split_mismatches N", failing unless 0), the stack the
@@ -12,11 +13,13 @@ total worst worst_after_warm" in SysTick ticks, and "calibration INSTRUCTIONS TI
 known length; under qemu's -icount shift=0 the ticks follow the instructions executed, so these
 give Thumb instructions per update. --budget NAME=N fails the comparison when NAME's mean exceeds
 N instructions per update; --worst-budget NAME=N when its largest after the first 1000 updates
-does.
+does; --stack-budget N when the stack's high-water mark exceeds N bytes.
 """
 import argparse
 import struct
 import sys
+
+MODELS = ("pmsm", "chirp", "timevarying")
 
 
 def parse(path):
@@ -27,7 +30,10 @@ def parse(path):
             if not parts:
                 continue
             if parts[0].isdigit():
-                rows[int(parts[0])] = [struct.unpack(">f", bytes.fromhex(p))[0] for p in parts[1:]]
+                parts = ["pmsm"] + parts
+            if parts[0] in MODELS and len(parts) > 1 and parts[1].isdigit():
+                rows[(parts[0], int(parts[1]))] = [struct.unpack(">f", bytes.fromhex(p))[0]
+                                                   for p in parts[2:]]
             elif parts[0] == "cost":
                 extra.setdefault("cost", []).append(parts[1:])
             else:
@@ -40,6 +46,10 @@ def main():
     ap.add_argument("target")
     ap.add_argument("host")
     ap.add_argument("--rtol", type=float, default=1e-5)
+    ap.add_argument("--stack-budget", type=int, default=0,
+                    help="N: fail when the target's stack high-water mark exceeds N bytes")
+    ap.add_argument("--model-rtol", action="append", default=[],
+                    help="MODEL=X: the tolerance of MODEL's estimates instead of --rtol")
     ap.add_argument("--budget", action="append", default=[],
                     help="NAME=N: at most N instructions per update on average")
     ap.add_argument("--worst-budget", action="append", default=[],
@@ -54,21 +64,38 @@ def main():
         print(f"compare: samples differ: target {sorted(target)[:5]}..., host {sorted(host)[:5]}...",
               file=sys.stderr)
         return 1
-    worst, worst_at = 0.0, None
-    for k in host:
-        for i, (a, b) in enumerate(zip(target[k], host[k])):
-            rel = abs(a - b) / max(1.0, abs(b))
-            if rel > worst:
-                worst, worst_at = rel, (k, i, a, b)
-    print(f"compare: {len(host)} samples, largest relative difference {worst:.3g}"
-          + (f" at sample {worst_at[0]} value {worst_at[1]} ({worst_at[2]!r} vs {worst_at[3]!r})"
-             if worst_at else ""))
+    rtol = {model: args.rtol for model in MODELS}
+    for b in args.model_rtol:
+        name, _, value = b.partition("=")
+        if name not in rtol:
+            print(f"compare: --model-rtol {b!r}: no model {name!r}", file=sys.stderr)
+            return 2
+        rtol[name] = float(value)
+    ok = True
+    for model in MODELS:
+        keys = [key for key in host if key[0] == model]
+        if not keys:
+            print(f"compare: the host run printed no {model} estimates", file=sys.stderr)
+            return 1
+        largest, at = 0.0, None
+        for key in keys:
+            for i, (a, b) in enumerate(zip(target[key], host[key])):
+                rel = abs(a - b) / max(1.0, abs(b))
+                if rel > largest:
+                    largest, at = rel, (key[1], i, a, b)
+        print(f"compare: {model}: {len(keys)} samples, largest relative difference {largest:.3g}"
+              + (f" at sample {at[0]} value {at[1]} ({at[2]!r} vs {at[3]!r})" if at else "")
+              + f" (tolerance {rtol[model]:g})")
+        ok = ok and largest <= rtol[model]
     if "stack_bytes" in extra:
         print(f"compare: target stack high-water mark {extra['stack_bytes'][0]} bytes")
+        if args.stack_budget and int(extra["stack_bytes"][0]) > args.stack_budget:
+            print(f"compare: the stack's high-water mark is over the budget of "
+                  f"{args.stack_budget} bytes", file=sys.stderr)
+            ok = False
     if "filters_stack_bytes" in extra:
         print(f"compare: update_filters takes {extra['filters_stack_bytes'][0]} bytes of stack "
               "at most (from the caller's stack pointer)")
-    ok = worst <= args.rtol
     if "split_mismatches" in extra:
         mismatches = int(extra["split_mismatches"][0])
         print(f"compare: the halves differ from update() at {mismatches} samples")

@@ -17,11 +17,15 @@ arm-none-eabi-size -A "$work/build/drem_m4" | grep -E "^\.(text|rodata|data|bss|
 timeout 300 qemu-system-arm -M mps2-an386 -icount shift=0 -nographic -monitor none -serial none \
   -semihosting-config enable=on,target=native -kernel "$work/build/drem_m4" > "$work/target.txt" 2>&1
 "$host" > "$work/host.txt"
-# Budgets: the measured means (5215 and 6359 instructions per update, 4324 for the interrupt half
-# update_filters and 4280 at most in one of its calls after the first 1000, 3173 for the
-# mechanical model alone; docs/performance.md) and about 10 % for the compiler's and the code's
-# drift; a regression beyond fails the test.
+# Budgets: the measured means (5216 and 6356 instructions per update, 4319 for the interrupt half
+# update_filters and 4280 at most in one of its calls after the first 1000, 3170 for the
+# mechanical model alone, 8093 for the chirp, 15805 for the timevarying model; docs/performance.md)
+# and about 10 % for the compiler's and the code's drift; a regression beyond fails the test. The
+# stack: 16776 bytes at most (the timevarying filter bank's first discretisation), of 32768.
+# The chirp's tolerance: its first reports, in the transient (w = 0.45 at 0.1 s), differ by up to
+# 1.7e-5 where newlib's and glibc's float functions differ in the last bits; the difference falls
+# to 0 as the estimate converges.
 /usr/bin/python3 "$src/tests/embedded/compare.py" "$work/target.txt" "$work/host.txt" \
   --budget surface=5700 --budget salient=7000 --budget surface_filters=4750 \
-  --budget mechanical=3500 \
-  --worst-budget surface_filters=4750
+  --budget mechanical=3500 --budget chirp=8900 --budget timevarying=17400 \
+  --worst-budget surface_filters=4750 --stack-budget 20480 --model-rtol chirp=3e-5
