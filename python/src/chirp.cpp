@@ -7,6 +7,7 @@
 //                                      estimator.*), values already typed by drem.chirp
 //     .update(t, y) -> tuple           one sample; the columns below
 //     .run(t, y, every) -> dict        whole arrays in C++, GIL released; rows 0, every, ...
+//                                      (A, omega0, phi recovered at those rows only)
 //     .reset()
 //   _drem.chirp.columns                t, A, omega0, phi, theta1, theta2, theta3, delta,
 //                                      settled, w, anchor, refined, A_sd, omega0_sd, phi_sd,
@@ -96,7 +97,7 @@ class Stream {
       std::array<double, ncols> row{};
       std::size_t k = 0;
       for (std::size_t i = 0; i < n; ++i) {
-        why = step(tp[i], yp[i], row);
+        why = step(tp[i], yp[i], row, i % every == 0);
         if (why) {
           bad = i;
           break;
@@ -128,8 +129,10 @@ class Stream {
   bool started() const { return est_ && est_->estimate().samples > 0; }
 
  private:
-  // One sample into row; nullptr when taken, else why not (state unchanged). No GIL needed.
-  const char* step(double t, double y, std::array<double, ncols>& row) {
+  // One sample, into row when `want`; nullptr when taken, else why not (state unchanged). A
+  // sample not wanted only advances the state (update_state(): A, omega0, phi are recovered at
+  // the next wanted one, bit for bit update()'s). No GIL needed.
+  const char* step(double t, double y, std::array<double, ncols>& row, bool want = true) {
     if (!est_) {  // t0 = the first sample's t, as in the CLI
       if (!std::isfinite(t) || !std::isfinite(y))
         return dremlib::to_string(dremlib::SampleStatus::rejected_non_finite);
@@ -138,8 +141,10 @@ class Stream {
       c.t0 = t;
       est_.emplace(c);
     }
-    const auto& e = est_->update({t, y});
-    if (!dremlib::taken(e.status)) return dremlib::to_string(e.status);
+    const auto status = est_->update_state({t, y});
+    if (!dremlib::taken(status)) return dremlib::to_string(status);
+    if (!want) return nullptr;
+    const auto& e = est_->recovered();
     row[0] = static_cast<double>(e.t);
     columns::chirp_row(e, std::span(row).subspan<1>());
     return nullptr;

@@ -61,6 +61,20 @@ def test_streaming_equals_cli_output_with_config_file_and_every(tmp_path, drem_e
     assert_columns_close(drem.chirp.estimate(t, y, config=cfg, every=7), cli)
 
 
+def test_every_nth_row_is_the_full_runs_row_bit_for_bit():
+    # run(every=N) advances the state alone between its rows and recovers A, omega0, phi at them
+    # (update_state, recovered): the rows must be the full run's, with the defaults' refinement.
+    t, y = chirp_record(t_end=8.0, noise=0.01)
+    full = drem.chirp.estimate(t, y, n=N_EXP)
+    every = drem.chirp.estimate(t, y, n=N_EXP, every=13)
+    assert bool(full.refined[-1])
+    for name in full.columns:
+        a = np.asarray(full[name], dtype=float)[::13]
+        b = np.asarray(every[name], dtype=float)
+        assert a.shape == b.shape, name
+        assert np.array_equal(a, b, equal_nan=True), name
+
+
 def test_streaming_update_equals_batch_exactly():
     t, y = chirp_record(t_end=4.0)
     res = drem.chirp.estimate(t, y, n=N_EXP, decorrelate=False, gamma=[3.0, 4.0, 5.0])
