@@ -16,14 +16,15 @@ namespace {
 
 using dremlib::test::allocations_during;
 
-// update() or its halves (update_filters, update_estimate every third sample).
-template <typename S>
-void pmsm_updates_do_not_allocate(const dremlib::pmsm::Config<S>& cfg, bool halves = false) {
+// update() or its halves (update_filters, update_estimate every third sample). Halves is a
+// template argument: a runtime flag would instantiate the halves for every scalar the test uses.
+template <bool Halves = false, typename S>
+void pmsm_updates_do_not_allocate(const dremlib::pmsm::Config<S>& cfg) {
   dremlib::pmsm::Estimator<S> est(cfg);
   ASSERT_TRUE(est.valid());
   long given = 0;
   auto update = [&](const dremlib::pmsm::Sample<S>& s) {
-    if (!halves) {
+    if constexpr (!Halves) {
       est.update(s);
     } else {
       est.update_filters(s);
@@ -73,10 +74,10 @@ TEST(PmsmNoAllocation, updates_allocate_nothing) {
 TEST(PmsmNoAllocation, the_halves_allocate_nothing) {
   dremlib::pmsm::Config<double> d;
   d.pole_pairs = 5;
-  pmsm_updates_do_not_allocate(d, true);
+  pmsm_updates_do_not_allocate<true>(d);
   d.salient = true;
-  pmsm_updates_do_not_allocate(d, true);
-  pmsm_updates_do_not_allocate(dremlib::pmsm::Config<double>::paper(), true);
+  pmsm_updates_do_not_allocate<true>(d);
+  pmsm_updates_do_not_allocate<true>(dremlib::pmsm::Config<double>::paper());
 }
 
 }  // namespace

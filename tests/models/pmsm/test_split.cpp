@@ -6,7 +6,7 @@
 // run every N-th sample keeps the estimates' accuracy; and the halves run in two threads at once
 // hand over whole samples. In double: the halves in float, bit for bit update() on the recorded
 // drive, are the embedded program's (tests/embedded, on the host and on the Cortex-M4F), and
-// each scalar's halves take about 45 s of this unit's compile time (docs/testing.md).
+// each scalar's halves take about 55 s of this unit's compile time (docs/testing.md).
 #include <gtest/gtest.h>
 
 #include <atomic>
