@@ -30,9 +30,9 @@ if(NOT DREM_ARM_GXX OR NOT DREM_QEMU_ARM)
   return()
 endif()
 
-# The cross build and the qemu run take about 15 s: started first.
+# The cross build (every model, one unit) and the qemu run take about 80 s: started first.
 drem_add_program_test(embedded.cortex_m4_float_estimates_match_the_host_float_build
   bash ${CMAKE_CURRENT_SOURCE_DIR}/run.sh ${PROJECT_SOURCE_DIR}
   ${CMAKE_CURRENT_BINARY_DIR}/m4 $<TARGET_FILE:drem_embedded_record>
   $<TARGET_FILE:drem_embedded_host>
-  TIMEOUT 900 COST 15)
+  TIMEOUT 900 COST 80)
