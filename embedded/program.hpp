@@ -97,13 +97,16 @@ bool same_bits(const E& a, const E& b) {
   return a.stage1.converged == b.stage1.converged && a.stage2.converged == b.stage2.converged;
 }
 
-/// Prints "NAME k v..." (each value as its bit pattern); false if a value is not finite.
+/// Prints "NAME k v..." ("k v..." without a name), each value as its bit pattern; false if a
+/// value is not finite.
 template <typename Sink, int N>
 bool put_row(Sink& sink, const char* name, int k, const float (&v)[N]) {
-  char buf[160];
+  char buf[192];
   char* p = buf;
-  while (*name) *p++ = *name++;
-  *p++ = ' ';
+  if (name) {
+    while (*name) *p++ = *name++;
+    *p++ = ' ';
+  }
   p = put_uint(p, static_cast<std::uint32_t>(k));
   bool finite = true;
   for (float x : v) {
@@ -197,7 +200,6 @@ int run_program(Sink& sink) {
   // drive's FOC has computed already.
   Cost trig_cost, mech_cost;
   float trig_sum = 0.0f;  // used below, so that the calls are kept
-  char buf[192];
   bool finite = true;
   Cost surface_cost, salient_cost, filters_cost, estimate_cost;
   std::uint32_t mismatches = 0, filters_stack = 0;
@@ -229,16 +231,18 @@ int run_program(Sink& sink) {
     if (!same_bits(split.estimate(), e)) ++mismatches;
     // Through volatile variables, so that the compiler keeps the two calls between the counter's
     // reads (they are pure: it may move them otherwise).
-    static volatile float trig_in, trig_out;
+    static volatile float trig_in, trig_cos, trig_sin;
     trig_in = float(cfg.pole_pairs) * d[0];
     const std::uint32_t t7 = sink.ticks();
     const float electrical = trig_in;
-    trig_out = std::cos(electrical) + std::sin(electrical);
+    trig_cos = std::cos(electrical);
+    trig_sin = std::sin(electrical);
     const std::uint32_t t8 = sink.ticks();
-    trig_sum += trig_out;
+    const float cos_e = trig_cos, sin_e = trig_sin;
+    trig_sum += cos_e + sin_e;
     trig_cost.add(k, (t8 - t7) & mask);
     // The torque (the caller's computation, not timed), i_q = -sin(e) i_alpha + cos(e) i_beta.
-    const float i_q = -std::sin(electrical) * d[1] + std::cos(electrical) * d[2];
+    const float i_q = -sin_e * d[1] + cos_e * d[2];
     const mechanical::Sample<S> m{s.t, d[0], k_t * i_q};
     const std::uint32_t t9 = sink.ticks();
     const auto& me = mech.update(m);
@@ -247,15 +251,7 @@ int run_program(Sink& sink) {
     if (k % 1000 == 999 || k == samples::count - 1) {
       const S v[16] = {e.R,   e.L,        e.lambda_m, e.j, e.f,     e.tau_L, q.R,  q.L_d,
                        q.L_q, q.lambda_m, q.j,        q.f, q.tau_L, me.j,    me.f, me.tau_L};
-      char* p = put_uint(buf, static_cast<std::uint32_t>(k));
-      for (S x : v) {
-        *p++ = ' ';
-        p = put_hex(p, x);
-        finite = finite && std::isfinite(x);
-      }
-      *p++ = '\n';
-      *p = '\0';
-      sink.line(buf);
+      finite = put_row(sink, nullptr, k, v) && finite;
     }
   }
   put_cost(sink, "surface", samples::count, surface_cost);

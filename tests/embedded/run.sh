@@ -21,7 +21,7 @@ timeout 300 qemu-system-arm -M mps2-an386 -icount shift=0 -nographic -monitor no
 # update_filters and 4280 at most in one of its calls after the first 1000, 3170 for the
 # mechanical model alone, 8093 for the chirp, 15805 for the timevarying model; docs/performance.md)
 # and about 10 % for the compiler's and the code's drift; a regression beyond fails the test. The
-# stack: 16776 bytes at most (the timevarying filter bank's first discretisation), of 32768.
+# stack: 16432 bytes at most (the timevarying filter bank's first discretisation), of 32768.
 # The chirp's tolerance: its first reports, in the transient (w = 0.45 at 0.1 s), differ by up to
 # 1.7e-5 where newlib's and glibc's float functions differ in the last bits; the difference falls
 # to 0 as the estimate converges.

@@ -6,6 +6,7 @@
 // (tests/models) run in the release build (docs/testing.md).
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -29,6 +30,22 @@ std::vector<std::string> split(const std::string& line, char sep) {
   std::istringstream s(line);
   while (std::getline(s, field, sep)) out.push_back(field);
   return out;
+}
+
+// A record written to NAME in dir: the header, then row(k) (t and the inputs) for k = 0 ..
+// rows - 1, in order, at full precision.
+template <typename Row>
+std::string record(const TempDir& dir, const std::string& name, const std::string& header,
+                   std::size_t rows, Row row) {
+  std::ostringstream csv;
+  csv.precision(17);
+  csv << header << '\n';
+  for (std::size_t k = 0; k < rows; ++k) {
+    const auto values = row(k);
+    for (std::size_t i = 0; i < values.size(); ++i) csv << (i ? "," : "") << values[i];
+    csv << '\n';
+  }
+  return dir.write(name, csv.str());
 }
 
 // Runs `drem estimate MODEL --input IN [--config CFG] --set ...` for each variant and checks the
@@ -77,15 +94,11 @@ void run_variants(const std::string& model, const std::string& in, std::size_t r
 TEST(CommandVariants, mechanical_runs_in_every_choice_of_its_keys) {
   TempDir dir;
   const dremtest::Motion m;
-  std::ostringstream csv;
-  csv.precision(17);
-  csv << "t,theta,torque\n";
   const std::size_t rows = 3000;  // 3 s at 1 kHz
-  for (std::size_t k = 0; k < rows; ++k) {
+  const std::string in = record(dir, "axis.csv", "t,theta,torque", rows, [&](std::size_t k) {
     const double t = 1e-3 * double(k);
-    csv << t << ',' << dremtest::wrapped(m.theta(t)) << ',' << m.torque(t) << '\n';
-  }
-  const std::string in = dir.write("axis.csv", csv.str());
+    return std::array{t, dremtest::wrapped(m.theta(t)), m.torque(t)};
+  });
   run_variants("mechanical", in, rows, "",
                {{{}},
                 {{"preset=default"}},
@@ -106,17 +119,13 @@ TEST(CommandVariants, pmsm_runs_in_every_choice_of_its_keys) {
   m.f = 2e-4;
   m.tau = 0.02;
   const double R = 1.2, L = 2e-3, lam = 0.02, np = 4;
-  std::ostringstream csv;
-  csv.precision(17);
-  csv << "t,theta,i_alpha,i_beta,u_alpha,u_beta\n";
   const std::size_t rows = 6000;  // 0.3 s at 20 kHz
-  for (std::size_t k = 0; k < rows; ++k) {
-    const double t = double(k) / 20e3;
-    const auto s = dremtest::pmsm_signals(m, t, R, L, lam, np);
-    csv << t << ',' << dremtest::wrapped(m.theta(t)) << ',' << s.ia << ',' << s.ib << ',' << s.ua
-        << ',' << s.ub << '\n';
-  }
-  const std::string in = dir.write("drive.csv", csv.str());
+  const std::string in =
+      record(dir, "drive.csv", "t,theta,i_alpha,i_beta,u_alpha,u_beta", rows, [&](std::size_t k) {
+        const double t = double(k) / 20e3;
+        const auto s = dremtest::pmsm_signals(m, t, R, L, lam, np);
+        return std::array{t, dremtest::wrapped(m.theta(t)), s.ia, s.ib, s.ua, s.ub};
+      });
   run_variants("pmsm", in, rows, "",
                {{{}},
                 {{"preset=paper"}},
@@ -141,15 +150,11 @@ TEST(CommandVariants, pmsm_runs_in_every_choice_of_its_keys) {
 
 TEST(CommandVariants, chirp_runs_in_every_choice_of_its_keys) {
   TempDir dir;
-  std::ostringstream csv;
-  csv.precision(17);
-  csv << "t,y\n";
   const std::size_t rows = 4000;  // 20 s at 200 Hz
-  for (std::size_t k = 0; k < rows; ++k) {
+  const std::string in = record(dir, "chirp.csv", "t,y", rows, [](std::size_t k) {
     const double t = 0.01 + double(k) / 200.0;
-    csv << t << ',' << 2.0 * std::sin(3.0 * std::pow(t, 1.5) + 0.4) << '\n';
-  }
-  const std::string in = dir.write("chirp.csv", csv.str());
+    return std::array{t, 2.0 * std::sin(3.0 * std::pow(t, 1.5) + 0.4)};
+  });
   run_variants("chirp", in, rows, "",
                {{{}},
                 {{"estimator.preset=paper"}},
@@ -166,20 +171,17 @@ TEST(CommandVariants, timevarying_runs_in_every_choice_of_its_keys) {
   // y' = a(t) y + b(t) u with a = -1 - 0.1 t, b = 2 + 0.2 t, integrated by RK4 at 1 kHz.
   auto u = [](double t) { return std::sin(2 * t) + 0.5 * std::sin(5 * t); };
   auto f = [&](double t, double y) { return (-1 - 0.1 * t) * y + (2 + 0.2 * t) * u(t); };
-  std::ostringstream csv;
-  csv.precision(17);
-  csv << "t,y,u\n";
   const std::size_t rows = 5000;  // 5 s at 1 kHz
   const double h = 1e-3;
   double y = 0.5;
-  for (std::size_t k = 0; k < rows; ++k) {
+  const std::string in = record(dir, "plant.csv", "t,y,u", rows, [&](std::size_t k) {
     const double t = h * double(k);
-    csv << t << ',' << y << ',' << u(t) << '\n';
+    const std::array row{t, y, u(t)};
     const double k1 = f(t, y), k2 = f(t + h / 2, y + h / 2 * k1), k3 = f(t + h / 2, y + h / 2 * k2),
                  k4 = f(t + h, y + h * k3);
     y += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
-  }
-  const std::string in = dir.write("plant.csv", csv.str());
+    return row;
+  });
   const std::string polynomial = dir.write("polynomial.toml", R"toml(
 [[parameter]]
 name = "a"
