@@ -70,7 +70,11 @@ def main():
         if name not in rtol:
             print(f"compare: --model-rtol {b!r}: no model {name!r}", file=sys.stderr)
             return 2
-        rtol[name] = float(value)
+        try:
+            rtol[name] = float(value)
+        except ValueError:
+            print(f"compare: --model-rtol {b!r}: expected MODEL=X, X a number", file=sys.stderr)
+            return 2
     ok = True
     for model in MODELS:
         keys = [key for key in host if key[0] == model]
